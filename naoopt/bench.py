@@ -1,0 +1,103 @@
+"""Benchmarks: figures measured side by side in one run (medians, and ratios), never asserted.
+
+``naoopt bench kinematics`` times the closed-form IK beside an iterative damped-least-squares IK
+on Pinocchio reaching the same accuracy.
+"""
+
+from __future__ import annotations
+
+import statistics
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from . import kinematics
+from .models import Robot
+
+
+def median_time(fn: Callable[[], object], repeat: int = 7, number: int = 1) -> float:
+    """Median over ``repeat`` runs of the time per call (s) of ``number`` calls of ``fn``."""
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            fn()
+        times.append((time.perf_counter() - t0) / number)
+    return statistics.median(times)
+
+
+def random_poses(robot: Robot, leg: str, n: int, seed: int = 0) -> tuple[np.ndarray, list[np.ndarray]]:
+    """``n`` random joint vectors within the limits and the sole poses of ``leg`` they give."""
+    rng = np.random.default_rng(seed)
+    qs = rng.uniform(robot.lower, robot.upper, size=(n, 12))
+    qs[:, 3] = rng.uniform(0.05, robot.upper[3], n)  # knees bent forward: NAO's branch
+    qs[:, 9] = rng.uniform(0.05, robot.upper[9], n)
+    fk = kinematics.forward(robot, "l_sole" if leg == "left" else "r_sole")
+    return qs, [np.array(fk(q)) for q in qs]
+
+
+def dls_ik(model: object, data: object, frame_id: int, target: object, q0: np.ndarray, cols: slice,
+           tol: float = 1e-10, max_iter: int = 200) -> tuple[np.ndarray, int]:
+    """Damped least-squares IK on Pinocchio for one leg (the reference iterative method)."""
+    import pinocchio as pin
+
+    q = q0.copy()
+    for it in range(1, max_iter + 1):
+        pin.forwardKinematics(model, data, q)
+        pin.updateFramePlacement(model, data, frame_id)
+        err = pin.log6(data.oMf[frame_id].actInv(target)).vector
+        if np.linalg.norm(err) < tol:
+            return q, it
+        J = pin.computeFrameJacobian(model, data, q, frame_id, pin.LOCAL)[:, cols]
+        q[cols] += np.linalg.solve(J.T @ J + 1e-12 * np.eye(6), J.T @ err)
+    return q, max_iter
+
+
+def bench_kinematics(robot: Robot, n: int = 200) -> str:
+    """Closed-form IK (CasADi's evaluator) against Pinocchio DLS IK, both to 1e-9 accuracy."""
+    import pinocchio as pin
+
+    lines = [f"kinematics benchmark: model {robot.name}, {n} random reachable poses per leg"]
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "robot.urdf"
+        robot.to_urdf(path)
+        model = pin.buildModelFromUrdf(str(path))
+    data = model.createData()
+    for leg, cols, frame in (("left", slice(0, 6), "l_sole"), ("right", slice(6, 12), "r_sole")):
+        qs, Ts = random_poses(robot, leg, n)
+        ik = kinematics.inverse(robot, leg)
+        fk = kinematics.forward(robot, frame)
+        DTs = [ca.DM(T) for T in Ts]
+        t_call = median_time(lambda: [ik(T) for T in DTs]) / n
+        mapped = ik.map(n)
+        Tcat = ca.DM(np.hstack(Ts))
+        t_map = median_time(lambda: mapped(Tcat), number=5) / n
+        fid = model.getFrameId(frame)
+        targets = [pin.SE3(T[:3, :3], T[:3, 3]) for T in Ts]
+        q0 = np.zeros(12)
+        q0[[2, 3, 4, 8, 9, 10]] = [-0.4, 0.8, -0.4, -0.4, 0.8, -0.4]
+        iters: list[int] = []
+
+        def run_dls() -> None:
+            iters.clear()
+            for tg in targets:
+                iters.append(dls_ik(model, data, fid, tg, q0, cols)[1])
+
+        t_dls = median_time(run_dls, repeat=3) / n
+        worst = 0.0
+        for q, T in zip(qs, Ts):
+            qq = q.copy()
+            qq[cols] = np.array(ik(T)[0]).ravel()
+            worst = max(worst, float(np.max(np.abs(np.array(fk(qq)) - T))))
+        lines += [
+            f"  {leg} leg: closed form {ik.n_instructions()} instructions, FK(IK) worst error {worst:.1e}",
+            f"    closed form, one call from Python : {t_call * 1e6:9.2f} us/pose",
+            f"    closed form, mapped over {n:4d}     : {t_map * 1e6:9.2f} us/pose",
+            f"    Pinocchio DLS to 1e-10 (Python)  : {t_dls * 1e6:9.2f} us/pose, median {statistics.median(iters)} iterations",
+            f"    ratio DLS / closed form           : {t_dls / t_call:9.1f}x (per call), {t_dls / t_map:.1f}x (mapped)",
+        ]
+    return "\n".join(lines)

@@ -1,0 +1,59 @@
+"""The ``naoopt`` command line. Errors of the package become one line and exit code 2."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+from .errors import NaooptError
+
+
+def _demo(args: argparse.Namespace) -> int:
+    from . import kinematics, models
+
+    robot = models.load(args.model)
+    q = np.zeros(12)
+    q[[2, 3, 4, 8, 9, 10]] = [-0.45, 0.9, -0.45, -0.45, 0.9, -0.45]  # a crouch
+    print(f"model {robot.name}: {robot.total_mass:.4f} kg, joints {', '.join(robot.joint_names)}")
+    for leg, frame, cols in (("left", "l_sole", slice(0, 6)), ("right", "r_sole", slice(6, 12))):
+        T = np.array(kinematics.forward(robot, frame)(q))
+        sol = kinematics.solve_ik(robot, leg, T, strict=True)
+        print(f"{frame} in the torso frame (m): {np.round(T[:3, 3], 5).tolist()}")
+        print(f"  IK ({leg}): {np.round(sol.q, 6).tolist()} rad, error {np.max(np.abs(sol.q - q[cols])):.1e}")
+    return 0
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from . import bench, models
+
+    robot = models.load(args.model)
+    if args.what == "kinematics":
+        print(bench.bench_kinematics(robot, args.n))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of every command."""
+    p = argparse.ArgumentParser(prog="naoopt", description=__doc__)
+    sub = p.add_subparsers(dest="command", required=True)
+    d = sub.add_parser("demo", help="kinematics demo: FK and closed-form IK of a crouched pose")
+    d.add_argument("--model", default="paper", help="paper, nao_v5 or a URDF path (default: paper)")
+    d.set_defaults(func=_demo)
+    b = sub.add_parser("bench", help="benchmarks measured side by side")
+    b.add_argument("what", choices=["kinematics"])
+    b.add_argument("--model", default="nao_v5")
+    b.add_argument("--n", type=int, default=200, help="random states per measurement")
+    b.set_defaults(func=_bench)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit code."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args))
+    except NaooptError as exc:
+        print(f"naoopt: error: {exc}", file=sys.stderr)
+        return 2

@@ -1,0 +1,79 @@
+"""The paper's Denavit-Hartenberg formulation of one leg (Table 1, frames 0-6, Eq. 8).
+
+Table 1 follows Craig's modified convention (the paper cites Craig [23]):
+``T_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)``, read from the foot (frame 0) up:
+theta_1..theta_3 are the ankle roll, ankle pitch and knee, frame 4_0 is the fixed thigh offset,
+theta_4..theta_6 the hip pitch, roll and yaw-pitch, whose frames share an origin.
+
+Interpretation of the table's three extra rows (found by checking every placement against the
+tree model; the table does not say where they go): ``4_2 = Rotx(-pi/2) Rotz(-pi/2)`` is the base
+rotation from the foot (ankle-roll) frame to frame 0, and ``6_0 = Rotx(pi/2) Rotz(pi/2)`` is a fixed
+rotation between frames 5 and 6 (``4_1``, the inverse of ``4_2``, maps frame 0 back to the
+foot). With them, the printed rows (alpha_6 = -pi/4 left, +pi/4 right, theta_6 - 3 pi/4) give
+NAO's legs exactly. The chain runs foot to hip, against NAOqi's direction, so each
+``theta_i = -q`` of the NAOqi joint; the final constant rotation aligning frame 6 with the
+torso's axes follows from the paper's statement that all frames are aligned when every angle is 0.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from .. import _spatial as sp
+from ..models import Robot
+from .inverse import leg_geometry
+
+_P = np.pi
+
+
+def dh_table(robot: Robot, leg: str) -> tuple[tuple[str, float, float, float, float], ...]:
+    """Table 1 for ``leg``: rows (frame, alpha_{i-1} (rad), a_{i-1} (m), d_i (m), theta offset (rad))."""
+    g = leg_geometry(robot, leg)
+    alpha6 = -_P / 4 if leg == "left" else _P / 4
+    return (
+        ("1", -_P / 2, 0.0, 0.0, 0.0),
+        ("2", _P / 2, 0.0, 0.0, 0.0),
+        ("3", 0.0, g.tibia, 0.0, 0.0),
+        ("4_0", 0.0, g.thigh, 0.0, 0.0),  # fixed: theta = 0
+        ("4", 0.0, 0.0, 0.0, 0.0),
+        ("5", -_P / 2, 0.0, 0.0, 0.0),
+        ("6", alpha6, 0.0, 0.0, -3 * _P / 4),
+    )
+
+
+def _craig(alpha: float, a: float, d: float, theta: ca.SX) -> ca.SX:
+    Rx = sp.homogeneous(ca.DM(sp.rot_x(alpha)), ca.DM([a, 0, 0]))
+    return Rx @ sp.homogeneous(sp.axis_rotation(np.array([0.0, 0.0, 1.0]), theta), ca.vertcat(0, 0, d))
+
+
+@lru_cache(maxsize=None)
+def dh_forward(robot: Robot, leg: str) -> ca.Function:
+    """The leg's DH chain, Eq. 8.
+
+    Returns:
+        ``casadi.Function`` ``dh_<leg>``: ``q`` (6 NAOqi angles of the leg, hip yaw-pitch
+        first, rad) -> ``T06`` (4x4, frame 6 in frame 0, Eq. 8) and ``T`` (4x4, the hip centre
+        with the torso's axes, in the ankle-roll frame: comparable with the tree model).
+    """
+    rows = dh_table(robot, leg)
+    q = ca.SX.sym("q", 6)
+    theta = [-q[5], -q[4], -q[3], None, -q[2], -q[1], -q[0]]  # foot to hip, theta_i = -q
+    base = sp.transform(sp.rot_x(-_P / 2) @ sp.rot_z(-_P / 2), np.zeros(3))  # 4_2
+    fixed_56 = sp.transform(sp.rot_x(_P / 2) @ sp.rot_z(_P / 2), np.zeros(3))  # 6_0
+
+    def chain(th: list[ca.SX | None]) -> ca.SX:
+        T = ca.SX.eye(4)
+        for (frame, alpha, a, d, offset), t in zip(rows, th):
+            if frame == "6":
+                T = T @ ca.SX(fixed_56)
+            T = T @ _craig(alpha, a, d, offset + (0 if t is None else t))
+        return T
+
+    T06 = chain(theta)
+    R0 = np.array(ca.DM(chain([None] * 7)))[:3, :3]
+    align = sp.transform((base[:3, :3] @ R0).T, np.zeros(3))  # all frames aligned at zero angles
+    T = ca.SX(base) @ T06 @ ca.SX(align)
+    return ca.Function(f"dh_{leg}", [q], [T06, T], ["q"], ["T06", "T"], {"cse": True})

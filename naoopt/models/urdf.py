@@ -1,0 +1,176 @@
+"""URDF in and out: write a model (rooted at the torso or a sole), read any NAO description file.
+
+Reading uses Pinocchio's URDF parser. Every joint that is not one of the 12 leg joints is turned
+into a fixed joint in the XML text before parsing (held at 0), so Pinocchio merges the head, the
+arms and every other body above the hips into the torso; this also sidesteps the ambiguity of
+NAO's official file, where links and joints share the names ``LAnklePitch`` and ``RAnklePitch``.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+
+from .. import _spatial as sp
+from ..errors import InputError, ModelError
+from .robot import JOINT_NAMES, REQUIRED_FRAMES, Frame, Inertia, Joint, Placement, Robot
+
+
+def _f(x: float) -> str:
+    return repr(float(x))
+
+
+def _origin(parent: ET.Element, T: np.ndarray) -> None:
+    rpy = sp.matrix_to_rpy(T[:3, :3])
+    ET.SubElement(parent, "origin", xyz=" ".join(map(_f, T[:3, 3])), rpy=" ".join(map(_f, rpy)))
+
+
+def urdf_string(robot: Robot, root: str = "torso") -> str:
+    """The URDF text of ``robot`` rooted at ``root`` ("torso", "l_sole" or "r_sole").
+
+    Rooted at a sole, the joints from that sole to the torso are reversed (each turns about its
+    negated axis, so angles and torques keep NAOqi's signs and the joint names stay NAOqi's);
+    loaded as a fixed-base model, the sole is then the world frame: the paper's single support.
+    """
+    tree = robot.tree(root)
+    xml = ET.Element("robot", name=robot.name if root == "torso" else f"{robot.name}_{root}")
+    for link in tree.links:
+        el = ET.SubElement(xml, "link", name=link.name)
+        b = link.inertia
+        if b.mass > 0 or np.any(b.matrix):
+            inertial = ET.SubElement(el, "inertial")
+            ET.SubElement(inertial, "origin", xyz=" ".join(map(_f, b.com)), rpy="0 0 0")
+            ET.SubElement(inertial, "mass", value=_f(b.mass))
+            ET.SubElement(inertial, "inertia", **dict(zip(("ixx", "ixy", "ixz", "iyy", "iyz", "izz"), map(_f, b.inertia))))
+        if link.parent < 0:
+            continue
+        kind = "fixed" if link.axis is None else "revolute"
+        name = link.joint_name
+        jel = ET.SubElement(xml, "joint", name=name, type=kind)
+        ET.SubElement(jel, "parent", link=tree.links[link.parent].name)
+        ET.SubElement(jel, "child", link=link.name)
+        _origin(jel, link.placement)
+        if link.axis is not None:
+            j = robot.joint(name)
+            ET.SubElement(jel, "axis", xyz=" ".join(map(_f, link.axis)))
+            lim = {"lower": _f(j.lower), "upper": _f(j.upper), "effort": _f(j.effort or 0.0), "velocity": _f(j.velocity or 0.0)}
+            ET.SubElement(jel, "limit", **lim)
+    for name, (index, X) in tree.frames.items():
+        if name in JOINT_NAMES or name == tree.links[index].name or name == root:
+            continue
+        ET.SubElement(xml, "link", name=name)
+        jel = ET.SubElement(xml, "joint", name=f"{name}_fixed", type="fixed")
+        ET.SubElement(jel, "parent", link=tree.links[index].name)
+        ET.SubElement(jel, "child", link=name)
+        _origin(jel, X)
+    ET.indent(xml)
+    return ET.tostring(xml, encoding="unicode") + "\n"
+
+
+def write_urdf(robot: Robot, path: object, root: str = "torso") -> None:
+    """Write :func:`urdf_string` to ``path`` atomically (a temporary file, then renamed)."""
+    text = urdf_string(robot, root)
+    target = Path(os.fspath(path))  # type: ignore[arg-type]
+    if not target.parent.is_dir():
+        raise InputError("path", "a file in an existing folder", str(target))
+    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    with os.fdopen(fd, "w") as fh:
+        fh.write(text)
+    os.replace(tmp, target)
+
+
+def from_urdf(path: object, foot_height: float | None = None) -> Robot:
+    """Read a NAO description file (URDF) rooted at (or fixed to) its ``torso`` link.
+
+    Args:
+        path: The URDF file. It must hold the 12 leg joints under their NAOqi names.
+        foot_height: Sole below the ankle-roll axis (m), used only where the file has no
+            ``l_sole``/``r_sole`` link.
+
+    Returns:
+        The legs as a :class:`Robot`; every other joint held at 0 and its bodies lumped into
+        the torso. Torque limits are the file's ``effort`` (``None`` where 0 or missing).
+
+    Raises:
+        InputError: The file is missing or is not valid URDF.
+        ModelError: A leg joint, the torso or a sole cannot be found.
+    """
+    import pinocchio as pin
+
+    p = Path(os.fspath(path))  # type: ignore[arg-type]
+    if not p.is_file():
+        raise InputError("path", "an existing URDF file", str(p))
+    try:
+        xml = ET.parse(p).getroot()
+    except ET.ParseError as exc:
+        raise InputError("path", "a well-formed URDF (XML) file", f"{p}: {exc}") from None
+    found = {j.get("name"): j for j in xml.iter("joint")}
+    missing = [n for n in JOINT_NAMES if n not in found]
+    if missing:
+        raise ModelError(f"{p}: the leg joints {missing} are missing (NAOqi names expected)")
+    for j in xml.iter("joint"):
+        if j.get("name") not in JOINT_NAMES and j.get("type") != "fixed":
+            j.set("type", "fixed")
+        for mimic in j.findall("mimic"):
+            j.remove(mimic)
+    model = pin.buildModelFromXML(ET.tostring(xml, encoding="unicode"))
+    data = model.createData()
+    pin.forwardKinematics(model, data, pin.neutral(model))
+    pin.updateFramePlacements(model, data)
+    if not model.existFrame("torso"):
+        raise ModelError(f"{p}: no link named 'torso'")
+    torso_frame = model.frames[model.getFrameId("torso")]
+    if torso_frame.parentJoint != 0:
+        raise ModelError(f"{p}: the 'torso' link must be the root or fixed to it (the legs hang from it)")
+    X_wt = torso_frame.placement.homogeneous  # torso in the model's world (root link)
+    X_tw = sp.inverse(X_wt)
+    torso = Inertia()
+    inertia0 = model.inertias[0]
+    if inertia0.mass > 0:
+        torso = _inertia(inertia0).transformed(X_tw)
+    names = list(model.names)
+    joints = []
+    for name in JOINT_NAMES:
+        jid = names.index(name)
+        jm = model.joints[jid]
+        if jm.nq != 1:
+            raise ModelError(f"{p}: joint {name} must be revolute (one angle)")
+        jd = jm.createData()
+        jm.calc(jd, np.zeros(1))
+        axis = np.asarray(jd.S.matrix() if hasattr(jd.S, "matrix") else jd.S).reshape(6, -1)[3:, 0]
+        parent = names[model.parents[jid]]
+        X = model.jointPlacements[jid].homogeneous
+        if model.parents[jid] == 0:
+            parent, X = None, X_tw @ X
+        elif parent not in JOINT_NAMES:
+            raise ModelError(f"{p}: joint {name} hangs from {parent}, not from a leg joint or the torso")
+        i_q, i_v = jm.idx_q, jm.idx_v
+        effort = float(model.effortLimit[i_v]) or None
+        velocity = float(model.velocityLimit[i_v]) or None
+        lower, upper = float(model.lowerPositionLimit[i_q]), float(model.upperPositionLimit[i_q])
+        joints.append(Joint(name, parent, Placement.from_matrix(X), axis, lower, upper, effort, velocity, _inertia(model.inertias[jid])))
+    frames = []
+    for leg, ankle in (("l", "LAnkleRoll"), ("r", "RAnkleRoll")):
+        frames.append(Frame(f"{leg}_ankle", ankle))
+        sole = f"{leg}_sole"
+        if model.existFrame(sole):
+            fr = model.frames[model.getFrameId(sole)]
+            if names[fr.parentJoint] != ankle:
+                raise ModelError(f"{p}: {sole} must be fixed to the {ankle} link")
+            frames.append(Frame(sole, ankle, Placement.from_matrix(fr.placement.homogeneous)))
+        elif foot_height is not None:
+            frames.append(Frame(sole, ankle, Placement((0.0, 0.0, -float(foot_height)))))
+        else:
+            raise ModelError(f"{p}: no {sole} link; pass foot_height= (m) to place the sole below the ankle")
+    for fr in model.frames:  # keep any other named frames of the legs (not the required ones)
+        if fr.name not in REQUIRED_FRAMES and fr.name.endswith("_frame") and names[fr.parentJoint] in JOINT_NAMES:
+            frames.append(Frame(fr.name, names[fr.parentJoint], Placement.from_matrix(fr.placement.homogeneous)))
+    return Robot(xml.get("name") or p.stem, torso, tuple(joints), tuple(frames), f"URDF {p}")
+
+
+def _inertia(I: object) -> Inertia:
+    return Inertia.from_matrix(float(I.mass), np.array(I.lever), np.array(I.inertia))  # type: ignore[attr-defined]
