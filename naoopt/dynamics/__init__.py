@@ -1,0 +1,201 @@
+"""Dynamics of NAO's legs in single support (Section 3.2, Eqs. 17-26), and the ZMP.
+
+Every function returns a ``casadi.Function`` with named inputs and outputs, built once per
+(model, support, options) and cached. Joint vectors are in ``robot.joint_names`` order with
+NAOqi's signs whatever the support; the re-rooting at the support sole is internal.
+
+``support`` is ``"r_sole"`` (the paper's case: the right sole fixed to the ground, the chain
+running up the right leg, across the hips and down the left leg, Eq. 18), ``"l_sole"``, or
+``None`` (the torso fixed, as a fixed-base URDF is rooted). The support frame is the world:
+z up, gravity ``-g`` along z, the ground the plane z = 0 of a sole.
+
+``method="rnea"`` (default) is the O(n) recursive Newton-Euler formulation; ``"lagrange"`` the
+paper's Lagrangian (Eq. 19) differentiated by CasADi, large and slow to compile, kept as the
+derivation and a cross-check.
+
+Example:
+    >>> import numpy as np
+    >>> from naoopt import models, dynamics
+    >>> robot = models.paper()
+    >>> tau = dynamics.inverse(robot, "r_sole")(np.zeros(12), np.zeros(12), np.zeros(12))
+    >>> tau.shape
+    (12, 1)
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from .._validate import choice, positive
+from ..errors import ModelError
+from ..models import JOINT_NAMES, Robot
+from . import lagrange
+from .rnea import G, bodies, rnea
+
+SUPPORTS = ("r_sole", "l_sole", None)
+METHODS = ("rnea", "lagrange")
+_OPTS = {"cse": True}
+
+
+def _check(robot: Robot, support: str | None, method: str = "rnea") -> None:
+    if not isinstance(robot, Robot):
+        raise ModelError(f"robot: expected a naoopt.models.Robot, got {type(robot).__name__}")
+    choice(support, "support", SUPPORTS)
+    choice(method, "method", METHODS)
+    if not robot.has_masses:
+        raise ModelError(f"robot {robot.name}: the model has no masses; dynamics need link masses and inertias")
+
+
+def _root(support: str | None) -> str:
+    return "torso" if support is None else support
+
+
+def _syms() -> tuple[ca.SX, ca.SX, ca.SX]:
+    return ca.SX.sym("q", 12), ca.SX.sym("qd", 12), ca.SX.sym("qdd", 12)
+
+
+@lru_cache(maxsize=None)
+def _terms(robot: Robot, support: str | None, method: str, g: float) -> tuple[ca.SX, ...]:
+    """(q, qd, qdd, tau, M, Cqd, B) as SX for one formulation."""
+    if method == "lagrange":
+        q, qd, qdd, M, Cqd, B, tau = lagrange.terms(robot, support, g)
+        return q, qd, qdd, tau, M, Cqd, B
+    tree = robot.tree(_root(support))
+    q, qd, qdd = _syms()
+    zero = ca.SX.zeros(12)
+    tau = rnea(tree, q, qd, qdd, g)[0]
+    M = ca.jacobian(rnea(tree, q, zero, qdd, 0.0)[0], qdd)
+    Cqd = rnea(tree, q, qd, zero, 0.0)[0]
+    B = rnea(tree, q, zero, zero, g)[0]
+    return q, qd, qdd, tau, M, Cqd, B
+
+
+def _name(base: str, support: str | None, method: str) -> str:
+    return f"{base}_{support or 'torso'}" + ("_lagrange" if method == "lagrange" else "")
+
+
+@lru_cache(maxsize=None)
+def inverse(robot: Robot, support: str | None = "r_sole", method: str = "rnea", g: float = G) -> ca.Function:
+    """Inverse dynamics, Eq. 25: ``q, qd, qdd`` (12 each) -> ``tau`` (12, N m)."""
+    _check(robot, support, method)
+    positive(g, "g", allow_zero=True)
+    q, qd, qdd, tau, *_ = _terms(robot, support, method, float(g))
+    return ca.Function(_name("inverse_dynamics", support, method), [q, qd, qdd], [tau], ["q", "qd", "qdd"], ["tau"], _OPTS)
+
+
+@lru_cache(maxsize=None)
+def mass_matrix(robot: Robot, support: str | None = "r_sole", method: str = "rnea") -> ca.Function:
+    """Joint-space inertia M(q) of Eq. 25: ``q`` -> ``M`` (12x12, kg m^2)."""
+    _check(robot, support, method)
+    q, _, _, _, M, _, _ = _terms(robot, support, method, G)
+    return ca.Function(_name("mass_matrix", support, method), [q], [M], ["q"], ["M"], _OPTS)
+
+
+@lru_cache(maxsize=None)
+def bias(robot: Robot, support: str | None = "r_sole", method: str = "rnea") -> ca.Function:
+    """Coriolis and centrifugal torques C(q, qd) qd of Eq. 25: ``q, qd`` -> ``Cqd`` (12, N m)."""
+    _check(robot, support, method)
+    q, qd, _, _, _, Cqd, _ = _terms(robot, support, method, G)
+    return ca.Function(_name("bias", support, method), [q, qd], [Cqd], ["q", "qd"], ["Cqd"], _OPTS)
+
+
+@lru_cache(maxsize=None)
+def gravity(robot: Robot, support: str | None = "r_sole", method: str = "rnea", g: float = G) -> ca.Function:
+    """Gravity torques B(q) of Eq. 25: ``q`` -> ``B`` (12, N m)."""
+    _check(robot, support, method)
+    positive(g, "g", allow_zero=True)
+    q, _, _, _, _, _, B = _terms(robot, support, method, float(g))
+    return ca.Function(_name("gravity", support, method), [q], [B], ["q"], ["B"], _OPTS)
+
+
+@lru_cache(maxsize=None)
+def forward(robot: Robot, support: str | None = "r_sole", g: float = G, armature: float = 0.0) -> ca.Function:
+    """Forward dynamics, Eq. 26: ``q, qd, tau`` -> ``qdd`` (12, rad/s^2).
+
+    Solves ``(M + armature I) qdd = tau - C qd - B`` (a linear solve, never an explicit
+    inverse). ``armature`` (kg m^2) adds a rotor inertia to every joint.
+
+    Raises:
+        ModelError: Some joint moves no inertia in this support (the paper's model carries no
+            mass beyond its ankles, so its swing foot's joints are massless): M is singular.
+    """
+    _check(robot, support)
+    positive(armature, "armature", allow_zero=True)
+    positive(g, "g", allow_zero=True)
+    q, qd, _, _, M, Cqd, _ = _terms(robot, support, "rnea", G)
+    B = _terms(robot, support, "rnea", float(g))[6]
+    diag = np.diag(np.array(ca.Function("M", [q], [M])(np.full(12, 0.3)))) + armature
+    if np.any(diag <= 1e-12):
+        dead = [JOINT_NAMES[i] for i in np.flatnonzero(diag <= 1e-12)]
+        raise ModelError(
+            f"forward dynamics of {robot.name} with support {support}: joints {dead} move no inertia, so the mass "
+            "matrix is singular; pass armature= (kg m^2) or use a model with masses there"
+        )
+    tau = ca.SX.sym("tau", 12)
+    qdd = ca.solve(M + armature * ca.SX.eye(12), tau - Cqd - B)
+    return ca.Function(_name("forward_dynamics", support, "rnea"), [q, qd, tau], [qdd], ["q", "qd", "tau"], ["qdd"], _OPTS)
+
+
+@lru_cache(maxsize=None)
+def jacobian(robot: Robot, support: str | None = "r_sole") -> ca.Function:
+    """J_LJ of Eq. 24: the state vector r_s = (x1, y1, z1, ..., x_n, y_n, z_n, q) (Eq. 18) of the
+    bodies with mass, differentiated by q.
+
+    Returns:
+        ``casadi.Function`` ``q`` -> ``J`` ((3 n + 12) x 12; the paper's 27 x 12 for its 5 masses),
+        ``r`` (3 n: the CoM positions in the support frame, m).
+    """
+    _check(robot, support)
+    q = ca.SX.sym("q", 12)
+    r = ca.vertcat(*[c for _, c, _, _ in bodies(robot.tree(_root(support)), q)])
+    J = ca.vertcat(ca.jacobian(r, q), ca.SX.eye(12))
+    return ca.Function(_name("jacobian", support, "rnea"), [q], [J, r], ["q"], ["J", "r"], _OPTS)
+
+
+@lru_cache(maxsize=None)
+def com(robot: Robot, support: str | None = "r_sole") -> ca.Function:
+    """Centre of mass of all bodies: ``q`` -> ``com`` (3, m, support frame)."""
+    _check(robot, support)
+    q = ca.SX.sym("q", 12)
+    b = bodies(robot.tree(_root(support)), q)
+    c = sum((m * p for m, p, _, _ in b), ca.SX.zeros(3)) / robot.total_mass
+    return ca.Function(_name("com", support, "rnea"), [q], [c], ["q"], ["com"], _OPTS)
+
+
+@lru_cache(maxsize=None)
+def zmp(robot: Robot, support: str = "r_sole", g: float = G) -> ca.Function:
+    """The zero-moment point from the whole-body motion.
+
+    The ground must supply the wrench (f, n) that the recursion leaves at the support sole's
+    origin; the ZMP is the point of the ground plane z = 0 about which its horizontal moment
+    vanishes: ``x = -n_y / f_z``, ``y = n_x / f_z``. It needs no force distribution, so it is the
+    same in double support.
+
+    Returns:
+        ``casadi.Function`` ``q, qd, qdd`` -> ``zmp`` (2, m, in the ``support`` sole frame),
+        ``fz`` (vertical ground reaction, N: the motion lifts off where it is <= 0).
+    """
+    _check(robot, support)
+    if support is None:
+        choice(support, "support", ("r_sole", "l_sole"))
+    positive(g, "g")
+    q, qd, qdd = _syms()
+    _, f, n = rnea(robot.tree(support), q, qd, qdd, float(g))
+    p = ca.vertcat(-n[1] / f[2], n[0] / f[2])
+    return ca.Function(_name("zmp", support, "rnea"), [q, qd, qdd], [p, f[2]], ["q", "qd", "qdd"], ["zmp", "fz"], _OPTS)
+
+
+@lru_cache(maxsize=None)
+def energy(robot: Robot, support: str | None = "r_sole", g: float = G) -> ca.Function:
+    """Kinetic and potential energy, Eq. 19: ``q, qd`` -> ``T``, ``V`` (J)."""
+    _check(robot, support)
+    q, qd = ca.SX.sym("q", 12), ca.SX.sym("qd", 12)
+    T, V = lagrange.energies(robot, support, q, qd, float(g))
+    return ca.Function(_name("energy", support, "rnea"), [q, qd], [T, V], ["q", "qd"], ["T", "V"], _OPTS)
+
+
+__all__ = ["G", "METHODS", "SUPPORTS", "bias", "com", "energy", "forward", "gravity", "inverse", "jacobian",
+           "mass_matrix", "zmp"]

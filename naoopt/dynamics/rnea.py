@@ -1,0 +1,97 @@
+"""Recursive Newton-Euler inverse dynamics of a rooted tree in CasADi SX: the O(n) formulation.
+
+Each link's velocities and accelerations are propagated from the root outwards in the link's
+own frame, the body wrenches are accumulated inwards, and a joint's torque is the moment
+across it about its axis. Gravity enters as an upward acceleration of the root. The wrench
+left at the root is what the ground must supply: the ZMP follows from it.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from .. import _spatial as sp
+from ..models import Tree
+
+#: Standard gravity (m/s^2).
+G = 9.81
+
+
+def _rotation(link: object, q: ca.SX) -> tuple[ca.SX, ca.SX]:
+    """Rotation (child in parent) and translation of a link's frame at angle q."""
+    R = ca.SX(link.placement[:3, :3])  # type: ignore[attr-defined]
+    if link.axis is not None:  # type: ignore[attr-defined]
+        R = R @ sp.axis_rotation(link.axis, q[link.q_index])  # type: ignore[attr-defined]
+    return R, ca.SX(link.placement[:3, 3])  # type: ignore[attr-defined]
+
+
+def rnea(tree: Tree, q: ca.SX, qd: ca.SX, qdd: ca.SX, gravity: float = G) -> tuple[ca.SX, ca.SX, ca.SX]:
+    """Joint torques and the root wrench for the motion (q, qd, qdd).
+
+    Args:
+        tree: The rooted tree (its root frame is the world: z up, gravity along -z).
+        q, qd, qdd: Joint angles (rad), velocities (rad/s), accelerations (rad/s^2), 12 each.
+        gravity: Magnitude of gravity (m/s^2); 0 for none.
+
+    Returns:
+        ``tau`` (12, N m, in the joint order of ``q``), and the wrench the root must apply to
+        the tree: force ``f0`` (3, N) and moment ``n0`` about the root origin (3, N m), both in
+        the root frame (Eq. 25's T, and the ground reaction in single support).
+    """
+    n = len(tree.links)
+    Rs, ps, w, dw, a = [], [], [], [], []
+    for k, link in enumerate(tree.links):
+        if link.parent < 0:
+            R, p = ca.SX.eye(3), ca.SX.zeros(3)
+            wk, dwk, ak = ca.SX.zeros(3), ca.SX.zeros(3), ca.SX([0.0, 0.0, gravity])
+        else:
+            R, p = _rotation(link, q)
+            wp, dwp, ap = w[link.parent], dw[link.parent], a[link.parent]
+            ak = R.T @ (ap + ca.cross(dwp, p) + ca.cross(wp, ca.cross(wp, p)))
+            wk, dwk = R.T @ wp, R.T @ dwp
+            if link.axis is not None:
+                s = ca.SX(link.axis)
+                dwk = dwk + ca.cross(wk, s * qd[link.q_index]) + s * qdd[link.q_index]
+                wk = wk + s * qd[link.q_index]
+        Rs.append(R)
+        ps.append(p)
+        w.append(wk)
+        dw.append(dwk)
+        a.append(ak)
+    f = [ca.SX.zeros(3) for _ in range(n)]
+    m_ = [ca.SX.zeros(3) for _ in range(n)]
+    tau = [ca.SX(0)] * 12
+    for k in range(n - 1, -1, -1):
+        link = tree.links[k]
+        b = link.inertia
+        if b.mass > 0 or np.any(b.matrix):
+            c, I = ca.SX(b.com), ca.SX(b.matrix)
+            F = b.mass * (a[k] + ca.cross(dw[k], c) + ca.cross(w[k], ca.cross(w[k], c)))
+            f[k] = f[k] + F
+            m_[k] = m_[k] + I @ dw[k] + ca.cross(w[k], I @ w[k]) + ca.cross(c, F)
+        if link.axis is not None:
+            tau[link.q_index] = ca.dot(ca.SX(link.axis), m_[k])
+        if link.parent >= 0:
+            fp = Rs[k] @ f[k]
+            f[link.parent] = f[link.parent] + fp
+            m_[link.parent] = m_[link.parent] + Rs[k] @ m_[k] + ca.cross(ps[k], fp)
+    return ca.vertcat(*tau), f[0], m_[0]
+
+
+def bodies(tree: Tree, q: ca.SX) -> list[tuple[float, ca.SX, ca.SX, np.ndarray]]:
+    """For each link with mass: (mass, CoM position (3), rotation (3x3) in the root frame, inertia)."""
+    out = []
+    poses: list[tuple[ca.SX, ca.SX]] = []
+    for link in tree.links:
+        if link.parent < 0:
+            R, p = ca.SX.eye(3), ca.SX.zeros(3)
+        else:
+            Rl, pl = _rotation(link, q)
+            Rp, pp = poses[link.parent]
+            R, p = Rp @ Rl, pp + Rp @ pl
+        poses.append((R, p))
+        b = link.inertia
+        if b.mass > 0 or np.any(b.matrix):
+            out.append((b.mass, p + R @ ca.SX(b.com), R, b.matrix))
+    return out
