@@ -7,8 +7,9 @@ NAO Biped Robot with Improved Trajectory Planning". Joint vectors are in
 
 from __future__ import annotations
 
+from ._validate import evaluate
 from .errors import CompilerError, InputError, ModelError, NaooptError, UnknownNameError, UnreachableError
 
 __version__ = "0.1.0"
 
-__all__ = ["CompilerError", "InputError", "ModelError", "NaooptError", "UnknownNameError", "UnreachableError"]
+__all__ = ["evaluate", "CompilerError", "InputError", "ModelError", "NaooptError", "UnknownNameError", "UnreachableError"]

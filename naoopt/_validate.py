@@ -74,3 +74,38 @@ def positive(value: object, name: str, allow_zero: bool = False) -> float:
 
 def _shape_text(shape: tuple[int, ...] | None) -> str:
     return "" if shape is None else f" of shape {shape}"
+
+
+def evaluate(fn: object, **inputs: object) -> dict[str, np.ndarray]:
+    """Call a package ``casadi.Function`` by input name, checking every input first.
+
+    Each input must be finite and of the shape the function declares (a vector may be given
+    flat); a missing, unknown, mis-shaped or non-finite input raises :class:`InputError` naming
+    it. Returns the outputs by name as numpy arrays.
+
+    Example:
+        >>> from naoopt import dynamics, evaluate, models
+        >>> out = evaluate(dynamics.gravity(models.paper()), q=[0.0] * 12)
+        >>> out["B"].shape
+        (12, 1)
+    """
+    import casadi as ca
+
+    if not isinstance(fn, ca.Function):
+        raise InputError("fn", "a casadi.Function", type(fn).__name__)
+    names = fn.name_in()
+    for key in inputs:
+        if key not in names:
+            raise UnknownNameError("input", key, names)
+    args = {}
+    for i, name in enumerate(names):
+        if name not in inputs:
+            raise InputError(name, f"a value (inputs of {fn.name()}: {', '.join(names)})", "nothing")
+        shape = (fn.size1_in(i), fn.size2_in(i))
+        arr = finite_array(inputs[name], name)
+        if arr.ndim <= 1 and shape[1] == 1 and arr.size == shape[0]:
+            arr = arr.reshape(shape)
+        if arr.shape != shape:
+            raise InputError(name, f"shape {shape}", f"shape {arr.shape}")
+        args[name] = arr
+    return {k: np.array(v) for k, v in fn(**args).items()}

@@ -111,12 +111,31 @@ def gravity(robot: Robot, support: str | None = "r_sole", method: str = "rnea", 
     return ca.Function(_name("gravity", support, method), [q], [B], ["q"], ["B"], _OPTS)
 
 
+def cholesky_solve(A: ca.SX, b: ca.SX) -> ca.SX:
+    """Solve ``A x = b`` for a symmetric positive definite ``A`` by a symbolic Cholesky
+    factorisation (stable without pivoting for SPD matrices, unlike a symbolic QR)."""
+    n = A.shape[0]
+    L = [[ca.SX(0)] * n for _ in range(n)]
+    for j in range(n):
+        d = A[j, j] - sum((L[j][k] * L[j][k] for k in range(j)), ca.SX(0))
+        L[j][j] = ca.sqrt(d)
+        for i in range(j + 1, n):
+            L[i][j] = (A[i, j] - sum((L[i][k] * L[j][k] for k in range(j)), ca.SX(0))) / L[j][j]
+    y = []
+    for i in range(n):
+        y.append((b[i] - sum((L[i][k] * y[k] for k in range(i)), ca.SX(0))) / L[i][i])
+    x: list[ca.SX] = [ca.SX(0)] * n
+    for i in range(n - 1, -1, -1):
+        x[i] = (y[i] - sum((L[k][i] * x[k] for k in range(i + 1, n)), ca.SX(0))) / L[i][i]
+    return ca.vertcat(*x)
+
+
 @lru_cache(maxsize=None)
 def forward(robot: Robot, support: str | None = "r_sole", g: float = G, armature: float = 0.0) -> ca.Function:
     """Forward dynamics, Eq. 26: ``q, qd, tau`` -> ``qdd`` (12, rad/s^2).
 
-    Solves ``(M + armature I) qdd = tau - C qd - B`` (a linear solve, never an explicit
-    inverse). ``armature`` (kg m^2) adds a rotor inertia to every joint.
+    Solves ``(M + armature I) qdd = tau - C qd - B`` by a Cholesky factorisation (a linear
+    solve, never an explicit inverse). ``armature`` (kg m^2) adds a rotor inertia to every joint.
 
     Raises:
         ModelError: Some joint moves no inertia in this support (the paper's model carries no
@@ -135,7 +154,7 @@ def forward(robot: Robot, support: str | None = "r_sole", g: float = G, armature
             "matrix is singular; pass armature= (kg m^2) or use a model with masses there"
         )
     tau = ca.SX.sym("tau", 12)
-    qdd = ca.solve(M + armature * ca.SX.eye(12), tau - Cqd - B)
+    qdd = cholesky_solve(M + armature * ca.SX.eye(12), tau - Cqd - B)
     return ca.Function(_name("forward_dynamics", support, "rnea"), [q, qd, tau], [qdd], ["q", "qd", "tau"], ["qdd"], _OPTS)
 
 
