@@ -12,4 +12,12 @@ from .errors import CompilerError, InputError, ModelError, NaooptError, UnknownN
 
 __version__ = "0.1.0"
 
-__all__ = ["evaluate", "CompilerError", "InputError", "ModelError", "NaooptError", "UnknownNameError", "UnreachableError"]
+__all__ = [
+    "evaluate",
+    "CompilerError",
+    "InputError",
+    "ModelError",
+    "NaooptError",
+    "UnknownNameError",
+    "UnreachableError",
+]

@@ -48,7 +48,9 @@ def rotation(value: object, name: str) -> np.ndarray:
     err = float(np.max(np.abs(R.T @ R - np.eye(3))))
     if err > ROTATION_TOL or np.linalg.det(R) < 0:
         raise InputError(
-            name, "a rotation matrix (R^T R = I, det R = +1)", f"orthonormality error {err:.3g}, det {np.linalg.det(R):.3g}"
+            name,
+            "a rotation matrix (R^T R = I, det R = +1)",
+            f"orthonormality error {err:.3g}, det {np.linalg.det(R):.3g}",
         )
     return R
 

@@ -40,8 +40,16 @@ def random_poses(robot: Robot, leg: str, n: int, seed: int = 0) -> tuple[np.ndar
     return qs, [np.array(fk(q)) for q in qs]
 
 
-def dls_ik(model: object, data: object, frame_id: int, target: object, q0: np.ndarray, cols: slice,
-           tol: float = 1e-10, max_iter: int = 200) -> tuple[np.ndarray, int]:
+def dls_ik(
+    model: object,
+    data: object,
+    frame_id: int,
+    target: object,
+    q0: np.ndarray,
+    cols: slice,
+    tol: float = 1e-10,
+    max_iter: int = 200,
+) -> tuple[np.ndarray, int]:
     """Damped least-squares IK on Pinocchio for one leg (the reference iterative method)."""
     import pinocchio as pin
 
@@ -97,7 +105,48 @@ def bench_kinematics(robot: Robot, n: int = 200) -> str:
             f"  {leg} leg: closed form {ik.n_instructions()} instructions, FK(IK) worst error {worst:.1e}",
             f"    closed form, one call from Python : {t_call * 1e6:9.2f} us/pose",
             f"    closed form, mapped over {n:4d}     : {t_map * 1e6:9.2f} us/pose",
-            f"    Pinocchio DLS to 1e-10 (Python)  : {t_dls * 1e6:9.2f} us/pose, median {statistics.median(iters)} iterations",
+            f"    Pinocchio DLS to 1e-10 (Python)  : {t_dls * 1e6:9.2f} us/pose, "
+            f"median {statistics.median(iters)} iterations",
             f"    ratio DLS / closed form           : {t_dls / t_call:9.1f}x (per call), {t_dls / t_map:.1f}x (mapped)",
         ]
+    return "\n".join(lines)
+
+
+def bench_dynamics(robots: list[Robot], support: str = "r_sole", n: int = 200) -> str:
+    """Both formulations' size and derivation time, and time per call against Pinocchio from Python."""
+    import pinocchio as pin
+
+    from . import dynamics
+    from .models.urdf import urdf_string
+
+    lines = [f"dynamics benchmark: support {support}, {n} random states, medians of 7 runs"]
+    for robot in robots:
+        lines.append(f"  model {robot.name}:")
+        fns = {}
+        for method in dynamics.METHODS:
+            dynamics._terms.cache_clear()
+            t0 = time.perf_counter()
+            fid = dynamics.inverse.__wrapped__(robot, support, method)
+            fM = dynamics.mass_matrix.__wrapped__(robot, support, method)
+            t_build = time.perf_counter() - t0
+            fns[method] = (fid, fM)
+            lines.append(
+                f"    {method:8s}: inverse dynamics {fid.n_instructions():7d} instructions, "
+                f"M {fM.n_instructions():7d}, derived in {t_build:.2f} s"
+            )
+        model = pin.buildModelFromXML(urdf_string(robot, support or "torso"))
+        data = model.createData()
+        rng = np.random.default_rng(0)
+        X = [tuple(ca.DM(v) for v in rng.uniform(-1, 1, (3, 12))) for _ in range(n)]
+        P = [tuple(np.array(v).ravel() for v in x) for x in X]
+        t_pin_id = median_time(lambda: [pin.rnea(model, data, *p) for p in P]) / n
+        t_pin_M = median_time(lambda: [pin.crba(model, data, p[0]) for p in P]) / n
+        for method, (fid, fM) in fns.items():
+            t_id = median_time(lambda fid=fid: [fid(*x) for x in X]) / n
+            t_M = median_time(lambda fM=fM: [fM(x[0]) for x in X]) / n
+            lines.append(
+                f"    {method:8s} (CasADi evaluator): tau {t_id * 1e6:8.1f} us ({t_id / t_pin_id:6.1f}x rnea), "
+                f"M {t_M * 1e6:8.1f} us ({t_M / t_pin_M:6.1f}x crba)"
+            )
+        lines.append(f"    Pinocchio from Python  : rnea {t_pin_id * 1e6:8.2f} us, crba {t_pin_M * 1e6:8.2f} us")
     return "\n".join(lines)

@@ -28,9 +28,29 @@ def _demo(args: argparse.Namespace) -> int:
 def _bench(args: argparse.Namespace) -> int:
     from . import bench, models
 
-    robot = models.load(args.model)
     if args.what == "kinematics":
-        print(bench.bench_kinematics(robot, args.n))
+        print(bench.bench_kinematics(models.load(args.model or "nao_v5"), args.n))
+    elif args.what == "dynamics":
+        robots = [models.load(args.model)] if args.model else [models.paper(), models.nao_v5()]
+        print(bench.bench_dynamics(robots, args.support, args.n))
+    return 0
+
+
+def _codegen(args: argparse.Namespace) -> int:
+    import time
+    from pathlib import Path
+
+    from . import codegen, models
+
+    robot = models.load(args.model)
+    out = Path(args.out) if args.out else Path("codegen") / robot.name
+    flags = tuple(args.flags.split()) if args.flags else codegen.DEFAULT_FLAGS
+    t0 = time.perf_counter()
+    folder = codegen.generate(robot, out, args.support, compile_library=not args.no_compile, flags=flags)
+    print(
+        f"wrote {folder} ({'generated' if args.no_compile else 'generated and compiled'} in "
+        f"{time.perf_counter() - t0:.1f} s)"
+    )
     return 0
 
 
@@ -41,9 +61,17 @@ def build_parser() -> argparse.ArgumentParser:
     d = sub.add_parser("demo", help="kinematics demo: FK and closed-form IK of a crouched pose")
     d.add_argument("--model", default="paper", help="paper, nao_v5 or a URDF path (default: paper)")
     d.set_defaults(func=_demo)
+    c = sub.add_parser("codegen", help="write the C library of a model (sources, manifest, Makefile, example)")
+    c.add_argument("--model", default="paper", help="paper, nao_v5 or a URDF path (default: paper)")
+    c.add_argument("--support", default="r_sole", choices=["r_sole", "l_sole"])
+    c.add_argument("--out", default=None, help="output folder (default: codegen/<model>/)")
+    c.add_argument("--flags", default=None, help="C compiler flags (default: -O2)")
+    c.add_argument("--no-compile", action="store_true", help="write the sources only")
+    c.set_defaults(func=_codegen)
     b = sub.add_parser("bench", help="benchmarks measured side by side")
-    b.add_argument("what", choices=["kinematics"])
-    b.add_argument("--model", default="nao_v5")
+    b.add_argument("what", choices=["kinematics", "dynamics"])
+    b.add_argument("--model", default=None, help="paper, nao_v5 or a URDF (default: nao_v5; dynamics: both)")
+    b.add_argument("--support", default="r_sole", choices=["r_sole", "l_sole"], help="dynamics: the support sole")
     b.add_argument("--n", type=int, default=200, help="random states per measurement")
     b.set_defaults(func=_bench)
     return p

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import casadi as ca
 import numpy as np
@@ -20,7 +20,7 @@ N_STATES = 100
 G = 9.81
 
 
-@lru_cache(maxsize=None)
+@cache
 def pinocchio_model(name: str, support: str | None) -> tuple[object, list[int]]:
     """Pinocchio's model of the URDF the project writes, and our joint index of each of its joints."""
     robot = MODELS[name]()
@@ -46,7 +46,12 @@ def test_against_pinocchio(name: str, support: str | None) -> None:
     robot = MODELS[name]()
     model, idx = pinocchio_model(name, support)
     data = model.createData()
-    fid, fM, fB, fC = D.inverse(robot, support), D.mass_matrix(robot, support), D.gravity(robot, support), D.bias(robot, support)
+    fid, fM, fB, fC = (
+        D.inverse(robot, support),
+        D.mass_matrix(robot, support),
+        D.gravity(robot, support),
+        D.bias(robot, support),
+    )
     worst = 0.0
     for q, qd, qdd in states(1):
         qp, vp, ap = q[idx], qd[idx], qdd[idx]
@@ -239,8 +244,12 @@ def test_bad_input() -> None:
         D.zmp(robot, None)
     with pytest.raises(naoopt.InputError, match="armature"):
         D.forward(models.nao_v5(), "r_sole", armature=-1.0)
-    massless = models.Robot("massless", models.Inertia(), tuple(
-        models.Joint(j.name, j.parent, j.placement, j.axis, j.lower, j.upper) for j in robot.joints), robot.frames)
+    massless = models.Robot(
+        "massless",
+        models.Inertia(),
+        tuple(models.Joint(j.name, j.parent, j.placement, j.axis, j.lower, j.upper) for j in robot.joints),
+        robot.frames,
+    )
     with pytest.raises(naoopt.ModelError, match="no masses"):
         D.inverse(massless, "r_sole")
     with pytest.raises(naoopt.ModelError, match="robot"):

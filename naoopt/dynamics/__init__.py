@@ -24,7 +24,7 @@ Example:
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import casadi as ca
 import numpy as np
@@ -57,7 +57,7 @@ def _syms() -> tuple[ca.SX, ca.SX, ca.SX]:
     return ca.SX.sym("q", 12), ca.SX.sym("qd", 12), ca.SX.sym("qdd", 12)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _terms(robot: Robot, support: str | None, method: str, g: float) -> tuple[ca.SX, ...]:
     """(q, qd, qdd, tau, M, Cqd, B) as SX for one formulation."""
     if method == "lagrange":
@@ -77,16 +77,18 @@ def _name(base: str, support: str | None, method: str) -> str:
     return f"{base}_{support or 'torso'}" + ("_lagrange" if method == "lagrange" else "")
 
 
-@lru_cache(maxsize=None)
+@cache
 def inverse(robot: Robot, support: str | None = "r_sole", method: str = "rnea", g: float = G) -> ca.Function:
     """Inverse dynamics, Eq. 25: ``q, qd, qdd`` (12 each) -> ``tau`` (12, N m)."""
     _check(robot, support, method)
     positive(g, "g", allow_zero=True)
     q, qd, qdd, tau, *_ = _terms(robot, support, method, float(g))
-    return ca.Function(_name("inverse_dynamics", support, method), [q, qd, qdd], [tau], ["q", "qd", "qdd"], ["tau"], _OPTS)
+    return ca.Function(
+        _name("inverse_dynamics", support, method), [q, qd, qdd], [tau], ["q", "qd", "qdd"], ["tau"], _OPTS
+    )
 
 
-@lru_cache(maxsize=None)
+@cache
 def mass_matrix(robot: Robot, support: str | None = "r_sole", method: str = "rnea") -> ca.Function:
     """Joint-space inertia M(q) of Eq. 25: ``q`` -> ``M`` (12x12, kg m^2)."""
     _check(robot, support, method)
@@ -94,7 +96,7 @@ def mass_matrix(robot: Robot, support: str | None = "r_sole", method: str = "rne
     return ca.Function(_name("mass_matrix", support, method), [q], [M], ["q"], ["M"], _OPTS)
 
 
-@lru_cache(maxsize=None)
+@cache
 def bias(robot: Robot, support: str | None = "r_sole", method: str = "rnea") -> ca.Function:
     """Coriolis and centrifugal torques C(q, qd) qd of Eq. 25: ``q, qd`` -> ``Cqd`` (12, N m)."""
     _check(robot, support, method)
@@ -102,7 +104,7 @@ def bias(robot: Robot, support: str | None = "r_sole", method: str = "rnea") -> 
     return ca.Function(_name("bias", support, method), [q, qd], [Cqd], ["q", "qd"], ["Cqd"], _OPTS)
 
 
-@lru_cache(maxsize=None)
+@cache
 def gravity(robot: Robot, support: str | None = "r_sole", method: str = "rnea", g: float = G) -> ca.Function:
     """Gravity torques B(q) of Eq. 25: ``q`` -> ``B`` (12, N m)."""
     _check(robot, support, method)
@@ -130,7 +132,7 @@ def cholesky_solve(A: ca.SX, b: ca.SX) -> ca.SX:
     return ca.vertcat(*x)
 
 
-@lru_cache(maxsize=None)
+@cache
 def forward(robot: Robot, support: str | None = "r_sole", g: float = G, armature: float = 0.0) -> ca.Function:
     """Forward dynamics, Eq. 26: ``q, qd, tau`` -> ``qdd`` (12, rad/s^2).
 
@@ -155,10 +157,12 @@ def forward(robot: Robot, support: str | None = "r_sole", g: float = G, armature
         )
     tau = ca.SX.sym("tau", 12)
     qdd = cholesky_solve(M + armature * ca.SX.eye(12), tau - Cqd - B)
-    return ca.Function(_name("forward_dynamics", support, "rnea"), [q, qd, tau], [qdd], ["q", "qd", "tau"], ["qdd"], _OPTS)
+    return ca.Function(
+        _name("forward_dynamics", support, "rnea"), [q, qd, tau], [qdd], ["q", "qd", "tau"], ["qdd"], _OPTS
+    )
 
 
-@lru_cache(maxsize=None)
+@cache
 def jacobian(robot: Robot, support: str | None = "r_sole") -> ca.Function:
     """J_LJ of Eq. 24: the state vector r_s = (x1, y1, z1, ..., x_n, y_n, z_n, q) (Eq. 18) of the
     bodies with mass, differentiated by q.
@@ -174,7 +178,7 @@ def jacobian(robot: Robot, support: str | None = "r_sole") -> ca.Function:
     return ca.Function(_name("jacobian", support, "rnea"), [q], [J, r], ["q"], ["J", "r"], _OPTS)
 
 
-@lru_cache(maxsize=None)
+@cache
 def com(robot: Robot, support: str | None = "r_sole") -> ca.Function:
     """Centre of mass of all bodies: ``q`` -> ``com`` (3, m, support frame)."""
     _check(robot, support)
@@ -184,7 +188,7 @@ def com(robot: Robot, support: str | None = "r_sole") -> ca.Function:
     return ca.Function(_name("com", support, "rnea"), [q], [c], ["q"], ["com"], _OPTS)
 
 
-@lru_cache(maxsize=None)
+@cache
 def zmp(robot: Robot, support: str = "r_sole", g: float = G) -> ca.Function:
     """The zero-moment point from the whole-body motion.
 
@@ -207,7 +211,7 @@ def zmp(robot: Robot, support: str = "r_sole", g: float = G) -> ca.Function:
     return ca.Function(_name("zmp", support, "rnea"), [q, qd, qdd], [p, f[2]], ["q", "qd", "qdd"], ["zmp", "fz"], _OPTS)
 
 
-@lru_cache(maxsize=None)
+@cache
 def energy(robot: Robot, support: str | None = "r_sole", g: float = G) -> ca.Function:
     """Kinetic and potential energy, Eq. 19: ``q, qd`` -> ``T``, ``V`` (J)."""
     _check(robot, support)
@@ -216,5 +220,17 @@ def energy(robot: Robot, support: str | None = "r_sole", g: float = G) -> ca.Fun
     return ca.Function(_name("energy", support, "rnea"), [q, qd], [T, V], ["q", "qd"], ["T", "V"], _OPTS)
 
 
-__all__ = ["G", "METHODS", "SUPPORTS", "bias", "com", "energy", "forward", "gravity", "inverse", "jacobian",
-           "mass_matrix", "zmp"]
+__all__ = [
+    "G",
+    "METHODS",
+    "SUPPORTS",
+    "bias",
+    "com",
+    "energy",
+    "forward",
+    "gravity",
+    "inverse",
+    "jacobian",
+    "mass_matrix",
+    "zmp",
+]

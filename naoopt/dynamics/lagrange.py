@@ -28,7 +28,9 @@ def _vee(S: ca.SX) -> ca.SX:
     return 0.5 * ca.vertcat(S[2, 1] - S[1, 2], S[0, 2] - S[2, 0], S[1, 0] - S[0, 1])
 
 
-def body_states(robot: Robot, support: str | None, q: ca.SX, qd: ca.SX) -> list[tuple[float, ca.SX, ca.SX, ca.SX, np.ndarray, ca.SX]]:
+def body_states(
+    robot: Robot, support: str | None, q: ca.SX, qd: ca.SX
+) -> list[tuple[float, ca.SX, ca.SX, ca.SX, np.ndarray, ca.SX]]:
     """(mass, CoM position, CoM velocity, angular velocity, inertia (body), rotation) of each body with
     mass, in the support frame (the torso's if ``support`` is None), from the torso-rooted tree."""
     tree = robot.tree("torso")

@@ -41,7 +41,7 @@ def rnea(tree: Tree, q: ca.SX, qd: ca.SX, qdd: ca.SX, gravity: float = G) -> tup
     """
     n = len(tree.links)
     Rs, ps, w, dw, a = [], [], [], [], []
-    for k, link in enumerate(tree.links):
+    for link in tree.links:
         if link.parent < 0:
             R, p = ca.SX.eye(3), ca.SX.zeros(3)
             wk, dwk, ak = ca.SX.zeros(3), ca.SX.zeros(3), ca.SX([0.0, 0.0, gravity])

@@ -90,15 +90,28 @@ def solve_ik(robot: Robot, leg: str, T: object, hip_yaw_pitch: float | None = No
         sol = IKSolution(leg, True, reach, q, branches, within, viol, residual)
     if strict and not sol.ok:
         why = (
-            f"out of reach by {-reach:.6g} m" if not reachable
-            else f"joint limits exceeded: {sol.violations}" if sol.violations
+            f"out of reach by {-reach:.6g} m"
+            if not reachable
+            else f"joint limits exceeded: {sol.violations}"
+            if sol.violations
             else f"orientation residual {residual:.3g} rad"
         )
-        raise UnreachableError(f"{leg} leg: pose not reachable ({why})", leg=leg, reach=reach, violations=sol.violations)
+        raise UnreachableError(
+            f"{leg} leg: pose not reachable ({why})", leg=leg, reach=reach, violations=sol.violations
+        )
     return sol
 
 
 __all__ = [
-    "BRANCHES", "IKSolution", "dh_forward", "dh_table", "forward", "frame_pose", "inverse", "inverse_coupled",
-    "leg_geometry", "link_poses", "solve_ik",
+    "BRANCHES",
+    "IKSolution",
+    "dh_forward",
+    "dh_table",
+    "forward",
+    "frame_pose",
+    "inverse",
+    "inverse_coupled",
+    "leg_geometry",
+    "link_poses",
+    "solve_ik",
 ]

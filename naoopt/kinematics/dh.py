@@ -17,7 +17,7 @@ torso's axes follows from the paper's statement that all frames are aligned when
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import casadi as ca
 import numpy as np
@@ -49,7 +49,7 @@ def _craig(alpha: float, a: float, d: float, theta: ca.SX) -> ca.SX:
     return Rx @ sp.homogeneous(sp.axis_rotation(np.array([0.0, 0.0, 1.0]), theta), ca.vertcat(0, 0, d))
 
 
-@lru_cache(maxsize=None)
+@cache
 def dh_forward(robot: Robot, leg: str) -> ca.Function:
     """The leg's DH chain, Eq. 8.
 

@@ -7,13 +7,13 @@ from the root, ``T_k = T_parent(k) X_k R(axis_k, q_k)`` (the paper's Eq. 13 tran
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import casadi as ca
 
 from .. import _spatial as sp
-from ..models import ROOTS, Robot, Tree
 from .._validate import choice
+from ..models import ROOTS, Robot, Tree
 
 N_Q = 12
 
@@ -35,7 +35,7 @@ def frame_pose(tree: Tree, poses: list[ca.SX], frame: str) -> ca.SX:
     return poses[index] @ ca.SX(X)
 
 
-@lru_cache(maxsize=None)
+@cache
 def forward(robot: Robot, frame: str, root: str = "torso") -> ca.Function:
     """The pose of ``frame`` as a function of the 12 joint angles.
 

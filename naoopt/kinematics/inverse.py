@@ -17,14 +17,14 @@ NAO's, and holds for every pose of NAO's joint ranges with the knee bent forward
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import casadi as ca
 import numpy as np
 
+from .._validate import choice
 from ..errors import ModelError
 from ..models import LEGS, Robot
-from .._validate import choice
 
 
 @dataclass(frozen=True)
@@ -127,7 +127,7 @@ def _solve(g: LegGeometry, T: ca.SX, knee: float, roll: float, hip: float) -> tu
 BRANCHES = tuple((k, r, h) for k in (1.0, -1.0) for r in (1.0, -1.0) for h in (1.0, -1.0))
 
 
-@lru_cache(maxsize=None)
+@cache
 def inverse(robot: Robot, leg: str, branches: bool = False) -> ca.Function:
     """Closed-form IK of ``leg`` ("left" or "right").
 
@@ -154,7 +154,7 @@ def inverse(robot: Robot, leg: str, branches: bool = False) -> ca.Function:
     return ca.Function(f"ik_{leg}" + ("_branches" if branches else ""), [T], outs, ["T"], names, {"cse": True})
 
 
-@lru_cache(maxsize=None)
+@cache
 def inverse_coupled(robot: Robot, leg: str) -> ca.Function:
     """IK of ``leg`` with its HipYawPitch given (NAO's two yaw-pitch joints are one motor).
 
@@ -189,5 +189,10 @@ def inverse_coupled(robot: Robot, leg: str) -> ca.Function:
     residual = ca.atan2(M[1, 0], M[1, 1])
     q = ca.vertcat(q1, q2, q3, q4, q5, q6)
     return ca.Function(
-        f"ik_{leg}_coupled", [T, q1], [q, residual, margin], ["T", "hip_yaw_pitch"], ["q", "residual", "reach"], {"cse": True}
+        f"ik_{leg}_coupled",
+        [T, q1],
+        [q, residual, margin],
+        ["T", "hip_yaw_pitch"],
+        ["q", "residual", "reach"],
+        {"cse": True},
     )

@@ -9,7 +9,7 @@ Example:
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 from .nao_v5 import nao_v5 as _nao_v5
 from .paper import paper as _paper
@@ -19,13 +19,13 @@ from .urdf import from_urdf, write_urdf
 BUILTIN = ("paper", "nao_v5")
 
 
-@lru_cache(maxsize=None)
+@cache
 def paper() -> Robot:
     """The paper's 12-joint, 5-mass model (see :mod:`naoopt.models.paper`)."""
     return _paper()
 
 
-@lru_cache(maxsize=None)
+@cache
 def nao_v5() -> Robot:
     """NAO H25 V5's legs with the head and arms lumped in the torso (see :mod:`naoopt.models.nao_v5`)."""
     return _nao_v5()
@@ -41,6 +41,20 @@ def load(spec: str) -> Robot:
 
 
 __all__ = [
-    "BUILTIN", "JOINT_NAMES", "LEGS", "REQUIRED_FRAMES", "ROOTS", "Frame", "Inertia", "Joint", "Placement",
-    "Robot", "Tree", "from_urdf", "load", "nao_v5", "paper", "write_urdf",
+    "BUILTIN",
+    "JOINT_NAMES",
+    "LEGS",
+    "REQUIRED_FRAMES",
+    "ROOTS",
+    "Frame",
+    "Inertia",
+    "Joint",
+    "Placement",
+    "Robot",
+    "Tree",
+    "from_urdf",
+    "load",
+    "nao_v5",
+    "paper",
+    "write_urdf",
 ]

@@ -59,7 +59,9 @@ def paper() -> Robot:
             xyz = (0.0, side * HIP_HALF_WIDTH, 0.0)
             axis = (0.0, s, -side * s)
         body = bodies.get(ref.name, Inertia())
-        joints.append(Joint(ref.name, ref.parent, Placement(xyz), axis, ref.lower, ref.upper, ref.effort, ref.velocity, body))
+        joints.append(
+            Joint(ref.name, ref.parent, Placement(xyz), axis, ref.lower, ref.upper, ref.effort, ref.velocity, body)
+        )
     # m3 from the right hip (joint 6): y = 50.06 mm from the right hip is 0.06 mm from the midpoint.
     torso = Inertia(1.02628, (-0.00480, 0.05006 - HIP_HALF_WIDTH, 0.12727), (0.0049, 0.0, 0.0, 0.0047, 0.0, 0.0016))
     frames = (

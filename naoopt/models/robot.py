@@ -154,7 +154,9 @@ class Joint:
             raise ModelError(f"joint {self.name}: axis must be a unit vector, got {self.axis!r}")
         object.__setattr__(self, "axis", tuple(float(v) for v in a / np.linalg.norm(a)))
         if not (np.isfinite(self.lower) and np.isfinite(self.upper) and self.lower < self.upper):
-            raise ModelError(f"joint {self.name}: limits must be finite with lower < upper, got {self.lower}, {self.upper}")
+            raise ModelError(
+                f"joint {self.name}: limits must be finite with lower < upper, got {self.lower}, {self.upper}"
+            )
         for what in ("effort", "velocity"):
             v = getattr(self, what)
             if v is not None and (not np.isfinite(v) or v <= 0):

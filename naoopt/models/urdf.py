@@ -45,7 +45,9 @@ def urdf_string(robot: Robot, root: str = "torso") -> str:
             inertial = ET.SubElement(el, "inertial")
             ET.SubElement(inertial, "origin", xyz=" ".join(map(_f, b.com)), rpy="0 0 0")
             ET.SubElement(inertial, "mass", value=_f(b.mass))
-            ET.SubElement(inertial, "inertia", **dict(zip(("ixx", "ixy", "ixz", "iyy", "iyz", "izz"), map(_f, b.inertia))))
+            ET.SubElement(
+                inertial, "inertia", **dict(zip(("ixx", "ixy", "ixz", "iyy", "iyz", "izz"), map(_f, b.inertia)))
+            )
         if link.parent < 0:
             continue
         kind = "fixed" if link.axis is None else "revolute"
@@ -57,7 +59,12 @@ def urdf_string(robot: Robot, root: str = "torso") -> str:
         if link.axis is not None:
             j = robot.joint(name)
             ET.SubElement(jel, "axis", xyz=" ".join(map(_f, link.axis)))
-            lim = {"lower": _f(j.lower), "upper": _f(j.upper), "effort": _f(j.effort or 0.0), "velocity": _f(j.velocity or 0.0)}
+            lim = {
+                "lower": _f(j.lower),
+                "upper": _f(j.upper),
+                "effort": _f(j.effort or 0.0),
+                "velocity": _f(j.velocity or 0.0),
+            }
             ET.SubElement(jel, "limit", **lim)
     for name, (index, X) in tree.frames.items():
         if name in JOINT_NAMES or name == tree.links[index].name or name == root:
@@ -152,7 +159,19 @@ def from_urdf(path: object, foot_height: float | None = None) -> Robot:
         effort = float(model.effortLimit[i_v]) or None
         velocity = float(model.velocityLimit[i_v]) or None
         lower, upper = float(model.lowerPositionLimit[i_q]), float(model.upperPositionLimit[i_q])
-        joints.append(Joint(name, parent, Placement.from_matrix(X), axis, lower, upper, effort, velocity, _inertia(model.inertias[jid])))
+        joints.append(
+            Joint(
+                name,
+                parent,
+                Placement.from_matrix(X),
+                axis,
+                lower,
+                upper,
+                effort,
+                velocity,
+                _inertia(model.inertias[jid]),
+            )
+        )
     frames = []
     for leg, ankle in (("l", "LAnkleRoll"), ("r", "RAnkleRoll")):
         frames.append(Frame(f"{leg}_ankle", ankle))
