@@ -30,6 +30,10 @@ def _bench(args: argparse.Namespace) -> int:
 
     if args.what == "kinematics":
         print(bench.bench_kinematics(models.load(args.model or "nao_v5"), args.n))
+    elif args.what == "codegen":
+        from .bench_codegen import bench_codegen
+
+        print(bench_codegen(models.load(args.model or "nao_v5"), args.support, args.n))
     elif args.what == "dynamics":
         robots = [models.load(args.model)] if args.model else [models.paper(), models.nao_v5()]
         print(bench.bench_dynamics(robots, args.support, args.n))
@@ -69,7 +73,7 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--no-compile", action="store_true", help="write the sources only")
     c.set_defaults(func=_codegen)
     b = sub.add_parser("bench", help="benchmarks measured side by side")
-    b.add_argument("what", choices=["kinematics", "dynamics"])
+    b.add_argument("what", choices=["kinematics", "dynamics", "codegen"])
     b.add_argument("--model", default=None, help="paper, nao_v5 or a URDF (default: nao_v5; dynamics: both)")
     b.add_argument("--support", default="r_sole", choices=["r_sole", "l_sole"], help="dynamics: the support sole")
     b.add_argument("--n", type=int, default=200, help="random states per measurement")

@@ -16,12 +16,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._validate import choice, pose
+from .._validate import choice, finite_array, pose
 from ..errors import UnreachableError
 from ..models import LEGS, Robot
 from .dh import dh_forward, dh_table
 from .forward import forward, frame_pose, link_poses
 from .inverse import BRANCHES, inverse, inverse_coupled, leg_geometry
+
+#: Rounding allowed at a joint limit (rad): a pose reached exactly at a limit is within it.
+LIMIT_TOL = 1e-12
 
 
 @dataclass(frozen=True)
@@ -77,7 +80,8 @@ def solve_ik(robot: Robot, leg: str, T: object, hip_yaw_pitch: float | None = No
         branches = np.array(out["q_all"]).T
         q = np.array(out["q"]).reshape(-1)
     else:
-        out = inverse_coupled(robot, leg)(T=T, hip_yaw_pitch=float(hip_yaw_pitch))
+        hyp = finite_array(hip_yaw_pitch, "hip_yaw_pitch", ())
+        out = inverse_coupled(robot, leg)(T=T, hip_yaw_pitch=float(hyp))
         reach, residual = float(out["reach"]), float(out["residual"])
         q = np.array(out["q"]).reshape(-1)
         branches = q[None, :]
@@ -85,8 +89,12 @@ def solve_ik(robot: Robot, leg: str, T: object, hip_yaw_pitch: float | None = No
     if not reachable:
         sol = IKSolution(leg, False, reach, None)
     else:
-        within = tuple(bool(np.all((b >= lower - 1e-12) & (b <= upper + 1e-12))) for b in branches)
-        viol = {j.name: float(max(j.lower - a, a - j.upper)) for j, a in zip(chain, q) if not j.lower <= a <= j.upper}
+        within = tuple(bool(np.all((b >= lower - LIMIT_TOL) & (b <= upper + LIMIT_TOL))) for b in branches)
+        viol = {
+            j.name: float(max(j.lower - a, a - j.upper))
+            for j, a in zip(chain, q)
+            if not j.lower - LIMIT_TOL <= a <= j.upper + LIMIT_TOL
+        }
         sol = IKSolution(leg, True, reach, q, branches, within, viol, residual)
     if strict and not sol.ok:
         why = (

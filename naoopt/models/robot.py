@@ -328,7 +328,9 @@ def _tree(robot: Robot, root: str) -> Tree:
     def add(body: str, par: int, X: np.ndarray, axis: object, q: int | None, joint: str, inertia: Inertia) -> None:
         where[body] = len(links)
         ax = None if axis is None else np.asarray(axis, float)
-        links.append(Link(body_link_name(body), par, X, ax, q, joint, inertia))
+        # Re-rooted, the torso body's frame sits at the reversed hip joint, not at the torso frame.
+        name = "torso_body" if body == "torso" and root != "torso" else body_link_name(body)
+        links.append(Link(name, par, X, ax, q, joint, inertia))
 
     if root == "torso":
         add("torso", -1, np.eye(4), None, None, "", robot.torso)
