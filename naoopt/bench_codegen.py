@@ -3,8 +3,10 @@
 Both programs read the same random states from one file and time each function over all of
 them, repeated; the medians (ns per call) and their ratios are printed. Pinocchio's model is
 built in C++ with ``addJoint``/``appendBodyToJoint`` from the same re-rooted tree the generated
-code comes from (the pip wheel has no URDF headers), and its results are checked against the
-generated ones before any time is reported.
+code comes from (the pip wheel has no URDF headers), with Pinocchio's fastest choices: RX, RY,
+RZ joints where an axis allows (its URDF parser's choice) and ``crba`` in ``Convention::WORLD``
+(2.1x faster here than its default). Its results are checked against the generated ones before
+any time is reported.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from .errors import CompilerError
 from .models import Robot
 
 REPEAT = 15
+ROUNDS = 5
 
 _C_MAIN = r"""
 #include <stdio.h>
@@ -80,7 +83,7 @@ _CPP_MAIN = r"""
 #include <pinocchio/algorithm/joint-configuration.hpp>
 #include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
-#include <pinocchio/multibody/model.hpp>
+#include <pinocchio/multibody.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -98,12 +101,12 @@ int main(int argc, char** argv) {
   for (int k = 0; k < n; ++k) for (int part = 0; part < 3; ++part) for (int i = 0; i < 12; ++i) {
     double x; if (std::fscanf(f, "%%lf", &x) != 1) return 1;
     Eigen::VectorXd& t = part == 0 ? q[k] : part == 1 ? v[k] : a[k];
-    t[%(perm)s[i]] = x;
+    t[%(perm)s[i]] = %(sign)s[i] * x;
   }
   std::fclose(f);
   Eigen::VectorXd tau = rnea(model, data, q[0], v[0], a[0]);
   std::printf("check");
-  for (int i = 0; i < 12; ++i) std::printf(" %%.17g", tau[%(perm)s[i]]);
+  for (int i = 0; i < 12; ++i) std::printf(" %%.17g", %(sign)s[i] * tau[%(perm)s[i]]);
   std::printf("\n");
   auto time = [&](auto fn) {
     std::vector<double> t;
@@ -115,7 +118,7 @@ int main(int argc, char** argv) {
     return median(t);
   };
   std::printf("rnea %%.1f\n", time([&](int k) { rnea(model, data, q[k], v[k], a[k]); }));
-  std::printf("crba %%.1f\n", time([&](int k) { crba(model, data, q[k]); }));
+  std::printf("crba %%.1f\n", time([&](int k) { crba(model, data, q[k], Convention::WORLD); }));
   std::printf("computeRNEADerivatives %%.1f\n", time([&](int k) { computeRNEADerivatives(model, data, q[k], v[k], a[k]); }));
   return 0;
 }
@@ -128,10 +131,10 @@ def _se3(X: np.ndarray) -> str:
     return f"SE3((Eigen::Matrix3d() << {R}).finished(), Eigen::Vector3d({p}))"
 
 
-def _pinocchio_source(robot: Robot, support: str) -> tuple[str, list[int]]:
+def _pinocchio_source(robot: Robot, support: str) -> tuple[str, list[int], list[float]]:
     """C++ that builds the re-rooted tree in Pinocchio, and Pinocchio's q index of each of our joints."""
     tree = robot.tree(support)
-    lines, order = [], []
+    lines, order, signs = [], [], [1.0] * 12
     for k, link in enumerate(tree.links):
         if link.parent < 0:
             continue
@@ -144,14 +147,25 @@ def _pinocchio_source(robot: Robot, support: str) -> tuple[str, list[int]]:
             lines.append(f"  jid[{k}] = jid[{par}]; in_joint[{k}] = {X};")
             lines.append(f"  model.appendBodyToJoint(jid[{k}], {inertia}, in_joint[{k}]);")
         else:
-            axis = ", ".join(repr(float(v)) for v in link.axis)
-            lines.append(
-                f'  jid[{k}] = model.addJoint(jid[{par}], JointModelRevoluteUnaligned(Eigen::Vector3d({axis})), {X}, "{link.joint_name}");'
-            )
+            kind, sign = _joint_type(link.axis)
+            lines.append(f'  jid[{k}] = model.addJoint(jid[{par}], {kind}, {X}, "{link.joint_name}");')
             lines.append(f"  model.appendBodyToJoint(jid[{k}], {inertia}, SE3::Identity());")
             order.append(link.q_index)
+            signs[link.q_index] = sign
     perm = [order.index(i) for i in range(12)]  # Pinocchio's index of our joint i
-    return "\n".join(lines), perm
+    return "\n".join(lines), perm, signs
+
+
+def _joint_type(axis: np.ndarray) -> tuple[str, float]:
+    """Pinocchio's fastest joint for ``axis``: RX/RY/RZ (a negated axis turns the angle's sign),
+    else RevoluteUnaligned, as its URDF parser would choose."""
+    for k, name in enumerate("XYZ"):
+        e = np.zeros(3)
+        e[k] = 1.0
+        for sign in (1.0, -1.0):
+            if np.allclose(axis, sign * e, atol=1e-15):
+                return f"JointModelR{name}()", sign
+    return f"JointModelRevoluteUnaligned(Eigen::Vector3d({', '.join(repr(float(v)) for v in axis)}))", 1.0
 
 
 def _compile_pinocchio(source: str) -> Path:
@@ -204,7 +218,10 @@ def bench_codegen(robot: Robot, support: str = "r_sole", n: int = 1000) -> str:
     qs = rng.uniform(robot.lower, robot.upper, (n, 12))
     qs[:, 3] = rng.uniform(0.05, robot.upper[3], n)
     Ts = np.array(kinematics.forward(robot, "l_sole").map(n)(qs.T)).reshape(4, n, 4).transpose(1, 2, 0)
-    lines = [f"codegen benchmark: model {robot.name}, support {support}, {n} random states, median of {REPEAT}"]
+    lines = [
+        f"codegen benchmark: model {robot.name}, support {support}, {n} random states; medians of {REPEAT} "
+        f"loops in each of {ROUNDS} alternating runs of the two programs; ratios: median of the per-run ratios"
+    ]
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         states = tmp / "states.txt"
@@ -226,33 +243,36 @@ def bench_codegen(robot: Robot, support: str = "r_sole", n: int = 1000) -> str:
         (folder / "bench.c").write_text(_C_MAIN % {"base": base, "p": base + "_", "repeat": REPEAT})
         cc = codegen.compiler()
         subprocess.run([cc, "-O2", "bench.c", manifest["source"], "-o", "bench", "-lm"], cwd=folder, check=True)
-        c_out = _parse(
-            subprocess.run([str(folder / "bench"), str(states)], capture_output=True, text=True, check=True).stdout
-        )
-        build, perm = _pinocchio_source(robot, support)
+        build, perm, signs = _pinocchio_source(robot, support)
         src = _CPP_MAIN % {
             "n_links": len(robot.tree(support).links),
             "build": build,
             "repeat": REPEAT,
             "perm": "std::vector<int>{" + ", ".join(map(str, perm)) + "}",
+            "sign": "std::vector<double>{" + ", ".join(map(repr, signs)) + "}",
         }
-        print("compiling the Pinocchio benchmark (about 2 minutes the first time) ...", file=sys.stderr)
+        print("compiling the Pinocchio benchmark (about a minute the first time) ...", file=sys.stderr)
         t0 = time.perf_counter()
         exe = _compile_pinocchio(src)
         t_pin = time.perf_counter() - t0
-        p_out = _parse(subprocess.run([str(exe), str(states)], capture_output=True, text=True, check=True).stdout)
+        runs_c, runs_p = [], []
+        for _ in range(ROUNDS):  # alternate the two programs, so that load hits both alike
+            for cmd, runs in (([str(folder / "bench"), str(states)], runs_c), ([str(exe), str(states)], runs_p)):
+                runs.append(_parse(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout))
+    c_out = {k: (runs_c[0][k] if k == "check" else float(np.median([r[k] for r in runs_c]))) for k in runs_c[0]}
+    p_out = {k: (runs_p[0][k] if k == "check" else float(np.median([r[k] for r in runs_p]))) for k in runs_p[0]}
     diff = float(np.max(np.abs(c_out["check"] - p_out["check"])))
     if diff > 1e-9 * max(1.0, float(np.max(np.abs(p_out["check"])))):
         raise CompilerError(f"the generated inverse dynamics and Pinocchio's rnea disagree by {diff:.3g}")
     counts = {k: v["instructions"] for k, v in manifest["functions"].items()}
     rows = [
         ("inverse dynamics", "inverse_dynamics", "rnea", 0.25),
-        ("mass matrix", "mass_matrix", "crba", 0.5),
+        ("mass matrix", "mass_matrix", "crba", 0.5),  # WORLD convention: Pinocchio's faster variant
         ("d tau / d(q, qd, qdd)", "inverse_dynamics_derivatives", "computeRNEADerivatives", 1.0),
     ]
     lines.append(f"  generated vs Pinocchio inverse dynamics at the first state: {diff:.1e} (checked)")
     for label, ours, theirs, target in rows:
-        ratio = c_out[ours] / p_out[theirs]
+        ratio = float(np.median([c[ours] / p[theirs] for c, p in zip(runs_c, runs_p)]))
         lines.append(
             f"  {label:22s}: generated C {c_out[ours]:8.1f} ns ({counts[ours]:6d} instr.) | Pinocchio {theirs} "
             f"{p_out[theirs]:8.1f} ns | ratio {ratio:5.2f} (target <= {target})"

@@ -71,11 +71,7 @@ def functions(robot: Robot, support: str = "r_sole") -> tuple[dict[str, ca.Funct
         fns["forward_dynamics"] = dynamics.forward(robot, support)
     except ModelError as exc:
         omitted["forward_dynamics"] = str(exc)
-    fid = support_fns["inverse_dynamics"]
-    x = [ca.SX.sym(n, 12) for n in fid.name_in()]
-    tau = fid(*x)
-    d = ca.horzcat(*[ca.jacobian(tau, v) for v in x])
-    fns["inverse_dynamics_derivatives"] = ca.Function("d", x, [d], fid.name_in(), ["dtau"], {"cse": True})
+    fns["inverse_dynamics_derivatives"] = dynamics.inverse_derivatives(robot, support)
     return fns, omitted
 
 

@@ -95,3 +95,55 @@ def bodies(tree: Tree, q: ca.SX) -> list[tuple[float, ca.SX, ca.SX, np.ndarray]]
         if b.mass > 0 or np.any(b.matrix):
             out.append((b.mass, p + R @ ca.SX(b.com), R, b.matrix))
     return out
+
+
+def _skew(v: ca.SX) -> ca.SX:
+    return ca.vertcat(ca.horzcat(0, -v[2], v[1]), ca.horzcat(v[2], 0, -v[0]), ca.horzcat(-v[1], v[0], 0))
+
+
+def crba(tree: Tree, q: ca.SX) -> ca.SX:
+    """Joint-space inertia matrix by the composite rigid body algorithm (12 x 12, kg m^2).
+
+    Each link's composite body (itself and everything beyond it) is accumulated inwards as a
+    mass m, first moment h = m c and inertia about the link origin I_o; column i of M is the
+    moment about each ancestor's axis of the force ``I^c_i S_i`` that joint i's unit
+    acceleration demands (Featherstone's CRBA, with 3x3 rotations instead of 6x6 transforms).
+    """
+    n = len(tree.links)
+    R, p = [], []
+    for link in tree.links:
+        Rk, pk = (ca.SX.eye(3), ca.SX.zeros(3)) if link.parent < 0 else _rotation(link, q)
+        R.append(Rk)
+        p.append(pk)
+    m = [float(link.inertia.mass) for link in tree.links]
+    h: list[ca.SX] = []
+    Io: list[ca.SX] = []
+    for link in tree.links:
+        b = link.inertia
+        c = np.array(b.com)
+        h.append(ca.SX(b.mass * c))
+        Io.append(ca.SX(b.matrix + b.mass * (c @ c * np.eye(3) - np.outer(c, c))))
+    for k in range(n - 1, 0, -1):  # composite bodies, expressed in the parent's frame and added
+        par = tree.links[k].parent
+        Rh = R[k] @ h[k]
+        Sp, Sh = _skew(p[k]), _skew(Rh)
+        Io[par] = Io[par] + R[k] @ Io[k] @ R[k].T - m[k] * (Sp @ Sp) - Sp @ Sh - Sh @ Sp
+        h[par] = h[par] + Rh + m[k] * p[k]
+        m[par] += m[k]
+    M = [[ca.SX(0)] * 12 for _ in range(12)]
+    for k, link in enumerate(tree.links):
+        if link.axis is None:
+            continue
+        a = ca.SX(link.axis)
+        f, nm = ca.cross(a, h[k]), Io[k] @ a
+        i = link.q_index
+        M[i][i] = ca.dot(a, nm)
+        j = k
+        while tree.links[j].parent >= 0:
+            f = R[j] @ f
+            nm = R[j] @ nm + ca.cross(p[j], f)
+            j = tree.links[j].parent
+            anc = tree.links[j]
+            if anc.axis is not None:
+                M[i][anc.q_index] = M[anc.q_index][i] = ca.dot(ca.SX(anc.axis), nm)
+    return ca.vertcat(*[ca.horzcat(*row) for row in M])

@@ -1,0 +1,167 @@
+"""The paper's walking gait (Section 2, Eqs. 1-5, A.1-A.2) over a whole cycle, in a world frame.
+
+Frames (also in the README; the reading notes' interpretation, checked by reachability):
+
+- World: x forward, y left, z up, the ground z = 0. Step 0 (0 <= t < T_step) stands on the right
+  sole at (0, -w, 0), step 1 on the left sole at (L, +w, 0); w is half the foot separation.
+- ``x_f``, ``z_f`` (Eqs. 1-2) are the swing sole relative to the stance sole, and its height
+  above the ground (0 at rest: the paper's "FootHeight" level is the resting sole).
+- ``x_t`` (Eq. 3) is the torso relative to the stance sole; ``y_t`` (Eq. 4) the torso's lateral
+  sway from the feet's midline, over the whole cycle; ``z_t`` (Eq. 5) the height of the hip
+  joints above the ground (for NAO V5 the torso frame is 85 mm higher). Read as the hip height
+  above the ankle, the paper's 0.21 m would exceed the leg's 0.2028 m: unreachable.
+- Torso upright, soles flat, no turning: both hip yaw-pitch angles are 0.
+- Step-periodic pieces (x_f, z_f, x_t, z_t) repeat each step with the stance foot advanced by
+  L; the swing of the other foot is the same motion mirrored in y.
+- Phases: double support while the swing foot still rests (t_step < t2), single after.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import casadi as ca
+import numpy as np
+
+from . import splines
+from .errors import InputError
+
+PAPER_TIMING = {"step_time": 0.5, "t2": 0.1, "t3": 0.25}
+
+
+@dataclass(frozen=True)
+class GaitParameters:
+    """Gait parameters (SI units). Defaults are the paper's gait.
+
+    Attributes:
+        source: ``"published"`` (the printed coefficients, Eqs. 1-5; the paper's timing only) or
+            ``"constraints"`` (C2 cubic splines solved from Eqs. A.1-A.2 for these parameters).
+        step_length: L (m): the stance foot advances L a step; the swing foot travels 2 L.
+        step_time: T_step (s); T_cycle = 2 T_step.
+        t2: Lift-off time within a step (s); [0, t2) is double support.
+        t3: Time of the swing's mid-point and of the torso's extremes (s).
+        foot_lift: h_fmax, the swing sole's height at t3 (m).
+        l_max: L_max, the swing sole's travel at t3 from its start (m).
+        torso_height_min, torso_height_max: h_tmin (at t1, t4), h_tmax (at t3) of the hips (m).
+        sway: |y_tmin|, the torso's lateral excursion towards the stance foot at t3 (m).
+        x_ts: The torso's lag behind the stance foot: x_t = -1.3 x_ts at t1, -x_ts at t2 (m).
+        foot_separation: Lateral distance between the soles (m).
+        swing_x_slopes, swing_z_slopes, torso_x_slopes, torso_z_slopes: (start, end) slopes
+            (m/s) of those splines, the two conditions the paper's count leaves free; the
+            defaults are the published pieces' own end slopes, so the solved splines come out
+            close to the printed ones. Zeros give a gait without velocity kinks.
+    """
+
+    source: str = "published"
+    step_length: float = 0.05
+    step_time: float = 0.5
+    t2: float = 0.1
+    t3: float = 0.25
+    foot_lift: float = 0.06226
+    l_max: float = 0.02674
+    torso_height_min: float = 0.2
+    torso_height_max: float = 0.21
+    sway: float = 0.04
+    x_ts: float = 0.01754
+    foot_separation: float = 0.1
+    swing_x_slopes: tuple[float, float] = (0.0517, 0.2163)
+    swing_z_slopes: tuple[float, float] = (0.2147, -0.1711)
+    torso_x_slopes: tuple[float, float] = (0.0554, 0.0994)
+    torso_z_slopes: tuple[float, float] = (0.0317, -0.0277)
+
+    def __post_init__(self) -> None:
+        if self.source not in ("published", "constraints"):
+            raise InputError("gait.source", "'published' or 'constraints'", repr(self.source))
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if f.name == "source":
+                continue
+            vals = v if isinstance(v, tuple) else (v,)
+            if not all(isinstance(x, (int, float)) and not isinstance(x, bool) and np.isfinite(x) for x in vals):
+                raise InputError(f"gait.{f.name}", "finite numbers", repr(v))
+            if isinstance(v, tuple) and len(v) != 2:
+                raise InputError(f"gait.{f.name}", "two numbers [start, end]", repr(v))
+        for name in (
+            "step_length",
+            "step_time",
+            "foot_lift",
+            "torso_height_min",
+            "torso_height_max",
+            "foot_separation",
+        ):
+            if getattr(self, name) <= 0:
+                raise InputError(f"gait.{name}", "a positive number", repr(getattr(self, name)))
+        if not 0 < self.t2 < self.t3 < self.step_time:
+            raise InputError(
+                "gait.t2, gait.t3", "breakpoints in order 0 < t2 < t3 < step_time", f"{self.t2}, {self.t3}"
+            )
+        if self.source == "published":
+            for key, value in PAPER_TIMING.items():
+                if abs(getattr(self, key) - value) > 1e-12:
+                    raise InputError(
+                        f"gait.{key}",
+                        f"{value} with source = 'published' (the printed pieces fix the "
+                        "timing); use source = 'constraints' for another gait",
+                        repr(getattr(self, key)),
+                    )
+
+    @property
+    def cycle_time(self) -> float:
+        """T_cycle = 2 T_step (s)."""
+        return 2 * self.step_time
+
+    def splines(self) -> dict[str, splines.Spline]:
+        """``x_f``, ``z_f`` (the swing, t2..T_step), ``x_t``, ``z_t`` (a step), ``y_t`` (a cycle)."""
+        if self.source == "published":
+            return {k: splines.published(k) for k in splines.PUBLISHED}
+        L, T, t2, t3 = self.step_length, self.step_time, self.t2, self.t3
+        return {
+            "x_f": splines.clamped((t2, t3, T), (-L, -L + self.l_max, L), *self.swing_x_slopes),
+            "z_f": splines.clamped((t2, t3, T), (0.0, self.foot_lift, 0.0), *self.swing_z_slopes),
+            "x_t": splines.clamped(
+                (0.0, t2, T), (-1.3 * self.x_ts, -self.x_ts, L - 1.3 * self.x_ts), *self.torso_x_slopes
+            ),
+            "z_t": splines.clamped(
+                (0.0, t3, T),
+                (self.torso_height_min, self.torso_height_max, self.torso_height_min),
+                *self.torso_z_slopes,
+            ),
+            "y_t": splines.periodic((0.0, t3, T, T + t3, 2 * T), (0.0, -self.sway, 0.0, self.sway, 0.0)),
+        }
+
+
+def world_trajectories(p: GaitParameters, t: ca.SX) -> dict[str, ca.SX]:
+    """Positions (m) in the world frame at the cycle time ``t`` (0 <= t < T_cycle).
+
+    Returns ``torso_hips`` (the hip-joint midpoint: x_t, y_t, z_t), ``l_sole``, ``r_sole`` (3 each),
+    and ``stance`` (0: right sole in step 0, 1: left sole in step 1), ``double`` (1 in double support).
+    """
+    sp = p.splines()
+    L, T, w = p.step_length, p.step_time, p.foot_separation / 2
+    step = ca.if_else(t < T, 0, 1)
+    tau = t - step * T
+    swinging = tau >= p.t2
+    x_sw = ca.if_else(swinging, sp["x_f"].sx(tau), -L)
+    z_sw = ca.if_else(swinging, sp["z_f"].sx(tau), 0.0)
+    stance_x = step * L
+    # step 0: right stance at x = 0, left swings -L -> L; step 1: left stance at L, right swings 0 -> 2L
+    left = ca.vertcat(ca.if_else(step == 0, x_sw, L), w, ca.if_else(step == 0, z_sw, 0.0))
+    right = ca.vertcat(ca.if_else(step == 0, 0.0, L + x_sw), -w, ca.if_else(step == 0, 0.0, z_sw))
+    hips = ca.vertcat(stance_x + sp["x_t"].sx(tau), sp["y_t"].sx(t), sp["z_t"].sx(tau))
+    return {"torso_hips": hips, "l_sole": left, "r_sole": right, "stance": step, "double": 1 - swinging}
+
+
+def published_vs_constraints(p: GaitParameters) -> dict[str, dict[str, float]]:
+    """How far the constraint-solved splines are from the printed ones (the paper's timing)."""
+    pub = GaitParameters().splines()
+    sol = GaitParameters(**{**{f.name: getattr(p, f.name) for f in fields(p)}, "source": "constraints"}).splines()
+    out = {}
+    for name, a in pub.items():
+        b = sol[name]
+        t = np.linspace(a.knots[0], a.knots[-1], 1001)[:-1]
+        ca_, cb = np.array([x.coeffs for x in a.pieces]), np.array([x.coeffs for x in b.pieces])
+        out[name] = {
+            "max_position_difference": float(np.max(np.abs(a(t) - b(t)))),
+            "max_coefficient_difference": float(np.max(np.abs(ca_ - cb))),
+        }
+    return out
