@@ -58,6 +58,42 @@ def _codegen(args: argparse.Namespace) -> int:
     return 0
 
 
+def _analyse(args: argparse.Namespace) -> int:
+    from dataclasses import asdict
+    from pathlib import Path
+
+    from . import analysis, gait, report
+    from .problem import load_problem
+
+    problem = load_problem(args.problem)
+    a = analysis.analyse(problem)
+    target = Path(args.out) / problem.name
+
+    def fill(folder: Path) -> None:
+        report.write_csv(folder / "baseline.csv", a)
+        summary = {
+            "problem": problem.name,
+            "model": a.robot.name,
+            "samples": problem.samples,
+            "gait": asdict(problem.gait),
+            "baseline": a.summary(),
+            "spline_jumps": gait.breakpoint_jumps(problem.gait),
+            "constraints_vs_published": gait.published_vs_constraints(problem.gait),
+        }
+        report.write_json(folder / "summary.json", summary)
+        report.plot_all(folder, {"baseline": a})
+
+    report.atomic_folder(target, fill)
+    s = a.summary()
+    print(f"{problem.name} on {a.robot.name}: {problem.samples} samples over {problem.gait.cycle_time} s")
+    print(
+        f"  energy {s['energy']:.4f} J per cycle, min ZMP margin {s['zmp']['min_margin'] * 1000:.2f} mm "
+        f"({s['zmp']['samples_outside']} samples outside), knees {s['knee']['min']:.3f}..{s['knee']['max']:.3f} rad"
+    )
+    print(f"  wrote {target}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every command."""
     p = argparse.ArgumentParser(prog="naoopt", description=__doc__)
@@ -72,6 +108,10 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--flags", default=None, help="C compiler flags (default: -O2)")
     c.add_argument("--no-compile", action="store_true", help="write the sources only")
     c.set_defaults(func=_codegen)
+    a = sub.add_parser("analyse", help="the gait of a problem file: joint motion, torques, ZMP, plots under results/")
+    a.add_argument("problem", help="a problem file, e.g. problems/paper_walk.toml")
+    a.add_argument("--out", default="results", help="parent folder of the results (default: results)")
+    a.set_defaults(func=_analyse)
     b = sub.add_parser("bench", help="benchmarks measured side by side")
     b.add_argument("what", choices=["kinematics", "dynamics", "codegen"])
     b.add_argument("--model", default=None, help="paper, nao_v5 or a URDF (default: nao_v5; dynamics: both)")

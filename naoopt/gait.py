@@ -165,3 +165,31 @@ def published_vs_constraints(p: GaitParameters) -> dict[str, dict[str, float]]:
             "max_coefficient_difference": float(np.max(np.abs(ca_ - cb))),
         }
     return out
+
+
+def breakpoint_jumps(p: GaitParameters) -> list[dict[str, object]]:
+    """Jumps (right minus left limit) of value, slope and curvature of every world trajectory at
+    every breakpoint of the cycle: what rounding of the printed coefficients and the phase
+    changes leave (the published pieces are continuous in value to ~1e-4 m only)."""
+    t = ca.SX.sym("t")
+    w = world_trajectories(p, t)
+    names = [("torso", w["torso_hips"]), ("l_sole", w["l_sole"]), ("r_sole", w["r_sole"])]
+    x = ca.vertcat(*[e for _, e in names])
+    dx = ca.jacobian(x, t)
+    f = ca.Function("f", [t], [x, dx, ca.jacobian(dx, t)])
+    T, eps = p.step_time, 1e-9
+    rows = []
+    for tb in sorted({0.0, p.t2, p.t3, T, T + p.t2, T + p.t3}):
+        left = [np.array(v).ravel() for v in f((tb if tb > 0 else 2 * T) - eps)]
+        right = [np.array(v).ravel() for v in f(tb + eps)]
+        if tb == 0.0:  # across the cycle: the world advances 2 L
+            left[0] = left[0] - np.tile([2 * p.step_length, 0.0, 0.0], 3)
+        for k, (name, _) in enumerate(names):
+            for axis, c in enumerate("xyz"):
+                i = 3 * k + axis
+                jump = [float(right[o][i] - left[o][i]) for o in range(3)]
+                if max(abs(jump[0]), abs(jump[1]) * 1e-3, abs(jump[2]) * 1e-6) > 1e-9:
+                    rows.append(
+                        {"t": tb, "trajectory": f"{name}_{c}", "value": jump[0], "slope": jump[1], "curvature": jump[2]}
+                    )
+    return rows

@@ -1,0 +1,259 @@
+"""A gait through the model: joint motion by the closed-form IK, torques and ZMP (Sections 2, 4).
+
+The joint angles are a CasADi expression of time (splines -> torso and sole poses -> IK), so
+their velocities and accelerations are exact (AD); the paper's numerical differentiation of the
+sampled angles is computed beside them. The paper computes each step in single support on the
+stance foot (right in step 0, left in step 1): so do the torques here; samples where the swing
+foot still rests are named ``double``. The ZMP is independent of how the reaction is shared, so
+it is exact in both phases; it is checked against the stance sole (single) or the hull of both
+soles (double support).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import casadi as ca
+import numpy as np
+
+from . import dynamics, kinematics, models
+from .errors import UnreachableError
+from .gait import GaitParameters, world_trajectories
+from .models import JOINT_NAMES, Robot
+from .problem import Problem, SupportPolygon
+
+SUPPORTS = ("r_sole", "l_sole")  # stance of step 0 and step 1
+
+
+def _pose(p: ca.SX) -> ca.SX:
+    return ca.vertcat(ca.horzcat(ca.SX.eye(3), p), ca.horzcat(0, 0, 0, 1))
+
+
+def motion_function(robot: Robot, gait: GaitParameters) -> ca.Function:
+    """``t`` -> joint motion, dynamics and positions along the gait (all exact, by AD)."""
+    t = ca.SX.sym("t")
+    w = world_trajectories(gait, t)
+    hip_z = robot.joints[0].placement.xyz[2]  # hips below (NAO V5) or at (paper) the torso origin
+    torso = w["torso_hips"] - ca.vertcat(0, 0, hip_z)
+    T_l, T_r = _pose(w["l_sole"] - torso), _pose(w["r_sole"] - torso)
+    ik_l, ik_r = kinematics.inverse(robot, "left"), kinematics.inverse(robot, "right")
+    ikc_l, ikc_r = kinematics.inverse_coupled(robot, "left"), kinematics.inverse_coupled(robot, "right")
+    q_r, reach_r = ik_r(T_r)  # step 0: the right leg stands, the left follows its hip yaw-pitch
+    q_lc, res_l, reach_lc = ikc_l(T_l, q_r[0])
+    q_l, reach_l = ik_l(T_l)  # step 1: the other way round
+    q_rc, res_r, reach_rc = ikc_r(T_r, q_l[0])
+    s0 = w["stance"] == 0
+    q = ca.if_else(s0, ca.vertcat(q_lc, q_r), ca.vertcat(q_l, q_rc))
+    reach = ca.if_else(s0, ca.vertcat(reach_lc, reach_r), ca.vertcat(reach_l, reach_rc))
+    residual = ca.if_else(s0, res_l, res_r)
+    qd = ca.jacobian(q, t)
+    qdd = ca.jacobian(qd, t)
+    out = {
+        "q": q,
+        "qd": qd,
+        "qdd": qdd,
+        "reach": reach,
+        "residual": residual,
+        "torso": torso,
+        "hips": w["torso_hips"],
+        "l_sole": w["l_sole"],
+        "r_sole": w["r_sole"],
+        "stance": w["stance"],
+        "double": w["double"],
+    }
+    taus, zmps = [], []
+    for support in SUPPORTS:
+        taus.append(dynamics.inverse(robot, support)(q, qd, qdd))
+        zmps.append(ca.vertcat(*dynamics.zmp(robot, support)(q, qd, qdd)))
+    out["tau"] = ca.if_else(s0, taus[0], taus[1])
+    zf = ca.if_else(s0, zmps[0], zmps[1])
+    out["zmp"], out["fz"] = zf[:2], zf[2]
+    # the paper's Figs. 8-9: accelerations of m2 (right thigh) and m3 (torso) in the world
+    thigh = kinematics.forward(robot, "RHipPitch")(q)
+    c2 = torso + thigh[:3, :3] @ ca.DM(robot.joint("RHipPitch").body.com) + thigh[:3, 3]
+    c3 = torso + ca.DM(robot.torso.com)
+    out["acc_m2"] = ca.jacobian(ca.jacobian(c2, t), t)
+    out["acc_m3"] = ca.jacobian(ca.jacobian(c3, t), t)
+    return ca.Function("gait_motion", [t], list(out.values()), ["t"], list(out.keys()))
+
+
+def convex_hull(points: list[tuple[float, float]]) -> np.ndarray:
+    """Counter-clockwise hull of 2D points (Andrew's monotone chain)."""
+    pts = sorted(set(points))
+
+    def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        out: list[tuple[float, float]] = []
+        for p in seq:
+            while len(out) >= 2 and np.cross(np.subtract(out[-1], out[-2]), np.subtract(p, out[-2])) <= 0:
+                out.pop()
+            out.append(p)
+        return out
+
+    lower, upper = half(pts), half(pts[::-1])
+    return np.array(lower[:-1] + upper[:-1])
+
+
+def margin(point: np.ndarray, polygon: np.ndarray) -> float:
+    """Signed distance (m) from ``point`` to the nearest edge line of a CCW convex polygon:
+    positive inside; outside, minus the largest excursion beyond an edge."""
+    d = []
+    for a, b in zip(polygon, np.roll(polygon, -1, axis=0)):
+        e = b - a
+        d.append(float(np.cross(e, point - a) / np.linalg.norm(e)))
+    return min(d)
+
+
+def support_polygon(
+    poly: SupportPolygon, stance: int, double: bool, l_sole: np.ndarray, r_sole: np.ndarray
+) -> np.ndarray:
+    """The active support polygon in the stance sole's frame (soles flat, no turning)."""
+    feet = [("right", r_sole), ("left", l_sole)]
+    stance_foot, stance_pos = feet[stance]
+    pts = list(poly.corners(stance_foot))
+    if double:
+        other, pos = feet[1 - stance]
+        dx, dy = (pos - stance_pos)[:2]
+        pts += [(x + dx, y + dy) for x, y in poly.corners(other)]
+    return convex_hull(pts)
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """A gait sampled through the model; arrays are (samples, ...) in SI units."""
+
+    problem: Problem
+    robot: Robot
+    gait: GaitParameters
+    data: dict[str, np.ndarray] = field(repr=False)
+
+    @property
+    def t(self) -> np.ndarray:
+        """Sample times over one cycle (s)."""
+        return self.data["t"]
+
+    @property
+    def support(self) -> list[str]:
+        """The stance sole of each sample."""
+        return [SUPPORTS[int(s)] for s in self.data["stance"]]
+
+    @property
+    def phase(self) -> list[str]:
+        """``single`` or ``double`` support."""
+        return ["double" if d else "single" for d in self.data["double"]]
+
+    @cached_property
+    def numerical(self) -> dict[str, np.ndarray]:
+        """The paper's numerical differentiation: central differences of the sampled angles."""
+        q, dt = self.data["q"], self.t[1] - self.t[0]
+        qp, qm = np.roll(q, -1, axis=0), np.roll(q, 1, axis=0)  # the gait is periodic
+        return {"qd": (qp - qm) / (2 * dt), "qdd": (qp - 2 * q + qm) / dt**2}
+
+    @cached_property
+    def margins(self) -> np.ndarray:
+        """ZMP margin (m) to the active support polygon at each sample, positive inside."""
+        d = self.data
+        return np.array(
+            [
+                margin(
+                    d["zmp"][i],
+                    support_polygon(
+                        self.problem.support_polygon,
+                        int(d["stance"][i]),
+                        bool(d["double"][i]),
+                        d["l_sole"][i],
+                        d["r_sole"][i],
+                    ),
+                )
+                for i in range(len(self.t))
+            ]
+        )
+
+    def summary(self) -> dict[str, object]:
+        """Per-joint RMS and peak torque, energy, ZMP margins, and the checks of the motion."""
+        d, dt = self.data, self.t[1] - self.t[0]
+        tau = d["tau"]
+        near = self.near_breakpoints()
+        num = self.numerical
+        diff = {
+            k: {
+                "max_abs": float(np.max(np.abs(num[k] - d[k]))),
+                "max_abs_away_from_breakpoints": float(np.max(np.abs(num[k] - d[k])[~near])),
+            }
+            for k in ("qd", "qdd")
+        }
+        knees = d["q"][:, [3, 9]]
+        return {
+            "problem": self.problem.name,
+            "model": self.robot.name,
+            "samples": len(self.t),
+            "cycle_time": self.gait.cycle_time,
+            "torque": {
+                j: {"rms": float(np.sqrt(np.mean(tau[:, i] ** 2))), "peak": float(np.max(np.abs(tau[:, i])))}
+                for i, j in enumerate(JOINT_NAMES)
+            },
+            "energy": float(np.sum(np.abs(np.sum(tau * d["qd"], axis=1))) * dt),
+            "zmp": {
+                "min_margin": float(np.min(self.margins)),
+                "peak_violation": float(max(0.0, -np.min(self.margins))),
+                "samples_outside": int(np.sum(self.margins < 0)),
+            },
+            "min_vertical_reaction": float(np.min(d["fz"])),
+            "knee": {"min": float(np.min(knees)), "max": float(np.max(knees))},
+            "max_coupled_ik_residual": float(np.max(np.abs(d["residual"]))),
+            "min_reach": float(np.min(d["reach"])),
+            "ad_vs_numerical_differentiation": diff,
+        }
+
+    def near_breakpoints(self) -> np.ndarray:
+        """Samples within one step of a spline breakpoint (where the published pieces kink)."""
+        T, dt = self.gait.step_time, self.t[1] - self.t[0]
+        bps = np.array([b + k * T for k in (0, 1) for b in (0.0, self.gait.t2, self.gait.t3)] + [2 * T])
+        return np.min(np.abs(self.t[:, None] - bps[None, :]), axis=1) <= 1.0001 * dt
+
+
+def analyse(problem: Problem, robot: Robot | None = None, gait: GaitParameters | None = None) -> Analysis:
+    """Sample the problem's gait through its model and check that the model can follow it.
+
+    Raises:
+        UnreachableError: At some sample a sole is out of reach, a knee is bent less than the
+            problem's ``knee_margin`` or a joint is beyond its limit; the message names the
+            first such time and constraint, and how many samples fail.
+    """
+    robot = robot or models.load(problem.model)
+    gait = gait or problem.gait
+    n = problem.samples
+    t = np.arange(n) * gait.cycle_time / n
+    f = motion_function(robot, gait).map(n)
+    out = f(t[None, :])
+    data = {k: np.array(v).T.squeeze() for k, v in zip(f.name_out(), out)}
+    data["t"] = t
+    check_reachable(robot, problem, data)
+    return Analysis(problem, robot, gait, data)
+
+
+def check_reachable(robot: Robot, problem: Problem, data: dict[str, np.ndarray]) -> None:
+    """Raise :class:`UnreachableError` naming the first sample and constraint that fails."""
+    t, q = data["t"], data["q"]
+    fails: list[tuple[float, str]] = []
+    for i, ti in enumerate(t):
+        for leg, r in zip(("left", "right"), data["reach"][i]):
+            if r < 0:
+                fails.append((ti, f"the {leg} sole is {-r * 1000:.2f} mm out of reach"))
+        for k in (3, 9):
+            if q[i, k] < problem.knee_margin and data["reach"][i].min() >= 0:
+                fails.append(
+                    (ti, f"{JOINT_NAMES[k]} {q[i, k]:.4f} rad is below the knee-bend margin {problem.knee_margin}")
+                )
+        for k, j in enumerate(robot.joints):
+            if data["reach"][i].min() >= 0 and not j.lower - 1e-12 <= q[i, k] <= j.upper + 1e-12:
+                fails.append((ti, f"{j.name} {q[i, k]:.4f} rad is outside its limits [{j.lower}, {j.upper}]"))
+    if fails:
+        t0, why = fails[0]
+        raise UnreachableError(
+            f"model {robot.name} cannot follow the gait of {problem.name}: at t = {t0:.4f} s {why} "
+            f"({len(fails)} violations at {len({f[0] for f in fails})} of {len(t)} samples)",
+            time=t0,
+            constraint=why,
+            count=len(fails),
+        )

@@ -1,0 +1,188 @@
+"""Results on disk: CSV tables, ``summary.json`` and PNG plots, written atomically.
+
+A results folder is assembled in a temporary folder beside it, then swapped into place, so an
+interrupted or failed run never leaves half a result, and an earlier good one is never damaged.
+Plots take several gaits (label -> :class:`~naoopt.analysis.Analysis`) and overlay them.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import shutil
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from .analysis import Analysis
+from .models import JOINT_NAMES
+
+#: The paper's figure grouping: (file stem, title, joints).
+GROUPS = (
+    ("right_leg", "right leg", ("RAnkleRoll", "RAnklePitch", "RKneePitch", "RHipPitch")),
+    ("hips", "hips", ("RHipRoll", "RHipYawPitch", "LHipYawPitch", "LHipRoll")),
+    ("left_leg", "left leg", ("LHipPitch", "LKneePitch", "LAnklePitch", "LAnkleRoll")),
+)
+
+
+def columns(a: Analysis) -> dict[str, list[object]]:
+    """The CSV columns of a gait, by name."""
+    d, cols = a.data, {"t": list(a.t), "support": a.support, "phase": a.phase}
+    for key in ("q", "qd", "qdd", "tau"):
+        for i, j in enumerate(JOINT_NAMES):
+            cols[f"{key}_{j}"] = list(d[key][:, i])
+    cols.update(
+        {
+            "zmp_x": list(d["zmp"][:, 0]),
+            "zmp_y": list(d["zmp"][:, 1]),
+            "zmp_margin": list(a.margins),
+            "fz": list(d["fz"]),
+        }
+    )
+    for name in ("torso", "l_sole", "r_sole"):
+        for k, c in enumerate("xyz"):
+            cols[f"{name}_{c}"] = list(d[name][:, k])
+    for key in ("qd", "qdd"):
+        for i, j in enumerate(JOINT_NAMES):
+            cols[f"{key}_numerical_{j}"] = list(a.numerical[key][:, i])
+    return cols
+
+
+def write_csv(path: Path, a: Analysis) -> None:
+    """One row per sample."""
+    cols = columns(a)
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(cols)
+        for row in zip(*cols.values()):
+            w.writerow([f"{v:.10g}" if isinstance(v, float | np.floating) else v for v in row])
+
+
+def write_json(path: Path, data: object) -> None:
+    """Pretty JSON."""
+    path.write_text(json.dumps(data, indent=2) + "\n")
+
+
+def atomic_folder(target: Path, fill: Callable[[Path], None], keep: tuple[str, ...] = ()) -> Path:
+    """Build ``target`` in a temporary folder with ``fill`` and swap it into place.
+
+    Files of an existing ``target`` named in ``keep`` are carried over unless ``fill`` wrote
+    them anew. If ``fill`` raises, ``target`` is left as it was.
+    """
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(dir=target.parent, prefix=f".{target.name}.tmp"))
+    try:
+        fill(tmp)
+        if target.is_dir():
+            for name in keep:
+                if (target / name).exists() and not (tmp / name).exists():
+                    shutil.copy2(target / name, tmp / name)
+            old = target.with_name(f".{target.name}.old")
+            shutil.rmtree(old, ignore_errors=True)
+            os.replace(target, old)
+            os.replace(tmp, target)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.replace(tmp, target)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return target
+
+
+def _shade(ax: object, a: Analysis) -> None:
+    d = np.asarray(a.data["double"], dtype=bool)
+    t, dt = a.t, a.t[1] - a.t[0]
+    for i in np.flatnonzero(d & ~np.roll(d, 1)):
+        j = i
+        while j + 1 < len(d) and d[j + 1]:
+            j += 1
+        ax.axvspan(t[i], t[j] + dt, color="0.92", lw=0)  # type: ignore[attr-defined]
+
+
+def plot_all(folder: Path, gaits: dict[str, Analysis]) -> list[str]:
+    """Write every plot of the gaits (overlaid) into ``folder``; returns the file names."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    first = next(iter(gaits.values()))
+    files = []
+
+    def save(fig: object, name: str) -> None:
+        fig.tight_layout()  # type: ignore[attr-defined]
+        fig.savefig(folder / name, dpi=90)  # type: ignore[attr-defined]
+        plt.close(fig)  # type: ignore[arg-type]
+        files.append(name)
+
+    for fig_no, (key, unit, what) in ((2, ("q", "rad", "joint angles")), (5, ("tau", "N m", "joint torques"))):
+        for k, (stem, title, joints) in enumerate(GROUPS):
+            fig, axes = plt.subplots(2, 2, figsize=(9, 5.5), sharex=True)
+            for ax, j in zip(axes.ravel(), joints):
+                _shade(ax, first)
+                for label, a in gaits.items():
+                    ax.plot(a.t, a.data[key][:, JOINT_NAMES.index(j)], label=label)
+                ax.set_title(j)
+                ax.set_ylabel(unit)
+                ax.grid(alpha=0.3)
+            for ax in axes[1]:
+                ax.set_xlabel("t (s); grey: double support")
+            axes[0, 0].legend(fontsize=8)
+            fig.suptitle(f"Fig. {fig_no + k} (model): {what}, {title}")
+            save(fig, f"fig{fig_no + k}_{stem}_{'angles' if key == 'q' else 'torques'}.png")
+    for fig_no, key, title in ((8, "acc_m2", "m2 (right thigh)"), (9, "acc_m3", "m3 (torso)")):
+        fig, axes = plt.subplots(3, 1, figsize=(8, 6), sharex=True)
+        for k, (ax, c) in enumerate(zip(axes, "xyz")):
+            _shade(ax, first)
+            for label, a in gaits.items():
+                ax.plot(a.t, a.data[key][:, k], label=label)
+            ax.set_ylabel(f"a_{c} (m/s^2)")
+            ax.grid(alpha=0.3)
+        axes[0].legend(fontsize=8)
+        axes[-1].set_xlabel("t (s)")
+        fig.suptitle(f"Fig. {fig_no} (model): acceleration of {title} in the world frame")
+        save(fig, f"fig{fig_no}_{key[4:]}_acceleration.png")
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6))
+    for label, a in gaits.items():
+        d = a.data
+        for k, c in enumerate("xyz"):
+            axes.ravel()[k].plot(a.t, d["torso"][:, k], label=f"torso {label}")
+        axes[1, 1].plot(d["torso"][:, 0], d["torso"][:, 1], label=f"torso {label}")
+    for name, style in (("l_sole", "--"), ("r_sole", ":")):
+        for k in (0, 2):
+            axes.ravel()[k].plot(first.t, first.data[name][:, k], style, label=name)
+    for ax, title in zip(axes.ravel(), ("x (m)", "y (m)", "z (m)", "top view: torso y over x (m)")):
+        ax.set_title(title)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle("Trajectories in the world frame (torso frame origin, soles)")
+    save(fig, "trajectories.png")
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    poly = first.problem.support_polygon
+    drawn = set()
+    for i in range(len(first.t)):
+        for foot, key in (("left", "l_sole"), ("right", "r_sole")):
+            pos = tuple(np.round(first.data[key][i], 6))
+            if pos[2] == 0 and (foot, pos) not in drawn:
+                drawn.add((foot, pos))
+                c = np.array(poly.corners(foot) + poly.corners(foot)[:1]) + np.array(pos[:2])
+                ax.plot(c[:, 0], c[:, 1], color="0.6", lw=1)
+    for label, a in gaits.items():
+        d = a.data
+        stance = np.where(d["stance"][:, None] == 0, d["r_sole"], d["l_sole"])
+        world = stance[:, :2] + d["zmp"]
+        ax.plot(
+            world[:, 0], world[:, 1], ".-", ms=3, label=f"ZMP {label} (min margin {np.min(a.margins) * 1000:.1f} mm)"
+        )
+    ax.plot(first.data["torso"][:, 0], first.data["torso"][:, 1], "k:", lw=1, label="torso (first gait)")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left")
+    ax.set_title("ZMP over the foot outlines (grey), one cycle")
+    save(fig, "zmp.png")
+    return files
