@@ -11,6 +11,7 @@ soles (double support).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -30,10 +31,24 @@ def _pose(p: ca.SX) -> ca.SX:
     return ca.vertcat(ca.horzcat(ca.SX.eye(3), p), ca.horzcat(0, 0, 0, 1))
 
 
-def motion_function(robot: Robot, gait: GaitParameters) -> ca.Function:
-    """``t`` -> joint motion, dynamics and positions along the gait (all exact, by AD)."""
+def motion_function(
+    robot: Robot,
+    gait: GaitParameters,
+    step: int | None = None,
+    hips: Callable[[ca.SX, ca.SX], ca.SX] | None = None,
+    n_params: int = 0,
+) -> ca.Function:
+    """``t`` (and ``p``) -> joint motion, dynamics and positions along the gait (all exact, by AD).
+
+    Args:
+        robot, gait: The model and the gait (its foot trajectories, and its torso unless ``hips``).
+        step: Build one step only (0: right stance, 1: left stance) instead of the whole cycle.
+        hips: ``(t, p)`` -> the hip midpoint in the world, replacing the torso splines; ``p``
+            (``n_params``) becomes the function's second input (the optimiser's variables).
+    """
     t = ca.SX.sym("t")
-    w = world_trajectories(gait, t)
+    par = ca.SX.sym("p", n_params)
+    w = world_trajectories(gait, t, step, None if hips is None else (lambda tt: hips(tt, par)))
     hip_z = robot.joints[0].placement.xyz[2]  # hips below (NAO V5) or at (paper) the torso origin
     torso = w["torso_hips"] - ca.vertcat(0, 0, hip_z)
     T_l, T_r = _pose(w["l_sole"] - torso), _pose(w["r_sole"] - torso)
@@ -44,9 +59,13 @@ def motion_function(robot: Robot, gait: GaitParameters) -> ca.Function:
     q_l, reach_l = ik_l(T_l)  # step 1: the other way round
     q_rc, res_r, reach_rc = ikc_r(T_r, q_l[0])
     s0 = w["stance"] == 0
-    q = ca.if_else(s0, ca.vertcat(q_lc, q_r), ca.vertcat(q_l, q_rc))
-    reach = ca.if_else(s0, ca.vertcat(reach_lc, reach_r), ca.vertcat(reach_l, reach_rc))
-    residual = ca.if_else(s0, res_l, res_r)
+
+    def sel(a: ca.SX, b: ca.SX) -> ca.SX:
+        return (a if step == 0 else b) if step is not None else ca.if_else(s0, a, b)
+
+    q = sel(ca.vertcat(q_lc, q_r), ca.vertcat(q_l, q_rc))
+    reach = sel(ca.vertcat(reach_lc, reach_r), ca.vertcat(reach_l, reach_rc))
+    residual = sel(res_l, res_r)
     qd = ca.jacobian(q, t)
     qdd = ca.jacobian(qd, t)
     out = {
@@ -63,11 +82,12 @@ def motion_function(robot: Robot, gait: GaitParameters) -> ca.Function:
         "double": w["double"],
     }
     taus, zmps = [], []
-    for support in SUPPORTS:
-        taus.append(dynamics.inverse(robot, support)(q, qd, qdd))
-        zmps.append(ca.vertcat(*dynamics.zmp(robot, support)(q, qd, qdd)))
-    out["tau"] = ca.if_else(s0, taus[0], taus[1])
-    zf = ca.if_else(s0, zmps[0], zmps[1])
+    for k, support in enumerate(SUPPORTS):
+        if step is None or step == k:
+            taus.append(dynamics.inverse(robot, support)(q, qd, qdd))
+            zmps.append(ca.vertcat(*dynamics.zmp(robot, support)(q, qd, qdd)))
+    out["tau"] = taus[0] if step is not None else sel(taus[0], taus[1])
+    zf = zmps[0] if step is not None else sel(zmps[0], zmps[1])
     out["zmp"], out["fz"] = zf[:2], zf[2]
     # the paper's Figs. 8-9: accelerations of m2 (right thigh) and m3 (torso) in the world
     thigh = kinematics.forward(robot, "RHipPitch")(q)
@@ -75,7 +95,14 @@ def motion_function(robot: Robot, gait: GaitParameters) -> ca.Function:
     c3 = torso + ca.DM(robot.torso.com)
     out["acc_m2"] = ca.jacobian(ca.jacobian(c2, t), t)
     out["acc_m3"] = ca.jacobian(ca.jacobian(c3, t), t)
-    return ca.Function("gait_motion", [t], list(out.values()), ["t"], list(out.keys()))
+    out["stance"] = ca.SX(out["stance"]) if step is not None else out["stance"]
+    ins, names = ([t], ["t"]) if hips is None else ([t, par], ["t", "p"])
+    return ca.Function("gait_motion", ins, list(out.values()), names, list(out.keys()))
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> float:
+    """z of the cross product of two 2D vectors."""
+    return float(a[0] * b[1] - a[1] * b[0])
 
 
 def convex_hull(points: list[tuple[float, float]]) -> np.ndarray:
@@ -85,7 +112,7 @@ def convex_hull(points: list[tuple[float, float]]) -> np.ndarray:
     def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
         out: list[tuple[float, float]] = []
         for p in seq:
-            while len(out) >= 2 and np.cross(np.subtract(out[-1], out[-2]), np.subtract(p, out[-2])) <= 0:
+            while len(out) >= 2 and _cross(np.subtract(out[-1], out[-2]), np.subtract(p, out[-2])) <= 0:
                 out.pop()
             out.append(p)
         return out
@@ -100,7 +127,7 @@ def margin(point: np.ndarray, polygon: np.ndarray) -> float:
     d = []
     for a, b in zip(polygon, np.roll(polygon, -1, axis=0)):
         e = b - a
-        d.append(float(np.cross(e, point - a) / np.linalg.norm(e)))
+        d.append(float(_cross(e, point - a) / np.linalg.norm(e)))
     return min(d)
 
 
@@ -212,8 +239,23 @@ class Analysis:
         return np.min(np.abs(self.t[:, None] - bps[None, :]), axis=1) <= 1.0001 * dt
 
 
-def analyse(problem: Problem, robot: Robot | None = None, gait: GaitParameters | None = None) -> Analysis:
+def analyse(
+    problem: Problem,
+    robot: Robot | None = None,
+    gait: GaitParameters | None = None,
+    samples: int | None = None,
+    hips: tuple[Callable[[ca.SX, ca.SX], ca.SX], np.ndarray] | None = None,
+    check: bool = True,
+) -> Analysis:
     """Sample the problem's gait through its model and check that the model can follow it.
+
+    Args:
+        problem: The problem (model, gait, samples, support polygon, knee margin).
+        robot, gait: Override the problem's.
+        samples: Override the problem's sample count (e.g. a denser check).
+        hips: ``(fn, p)``: a torso trajectory ``fn(t, p)`` (hip midpoint in the world) with its
+            parameters, replacing the gait's torso splines (an optimised gait).
+        check: Raise where the model cannot follow the gait.
 
     Raises:
         UnreachableError: At some sample a sole is out of reach, a knee is bent less than the
@@ -222,13 +264,19 @@ def analyse(problem: Problem, robot: Robot | None = None, gait: GaitParameters |
     """
     robot = robot or models.load(problem.model)
     gait = gait or problem.gait
-    n = problem.samples
+    n = samples or problem.samples
     t = np.arange(n) * gait.cycle_time / n
-    f = motion_function(robot, gait).map(n)
-    out = f(t[None, :])
+    if hips is None:
+        f = motion_function(robot, gait).map(n)
+        out = f(t[None, :])
+    else:
+        fn, params = hips
+        f = motion_function(robot, gait, hips=fn, n_params=len(params)).map(n)
+        out = f(t[None, :], np.repeat(np.asarray(params, dtype=float)[:, None], n, axis=1))
     data = {k: np.array(v).T.squeeze() for k, v in zip(f.name_out(), out)}
     data["t"] = t
-    check_reachable(robot, problem, data)
+    if check:
+        check_reachable(robot, problem, data)
     return Analysis(problem, robot, gait, data)
 
 

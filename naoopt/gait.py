@@ -18,6 +18,7 @@ Frames (also in the README; the reading notes' interpretation, checked by reacha
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, fields
 
 import casadi as ca
@@ -26,6 +27,8 @@ import numpy as np
 from . import splines
 from .errors import InputError
 
+#: Tolerance of time comparisons (s): a sample at a breakpoint belongs to the piece starting there.
+EPS = 1e-12
 PAPER_TIMING = {"step_time": 0.5, "t2": 0.1, "t3": 0.25}
 
 
@@ -130,25 +133,40 @@ class GaitParameters:
         }
 
 
-def world_trajectories(p: GaitParameters, t: ca.SX) -> dict[str, ca.SX]:
+def world_trajectories(
+    p: GaitParameters, t: ca.SX, step: int | None = None, hips: Callable[[ca.SX], ca.SX] | None = None
+) -> dict[str, ca.SX]:
     """Positions (m) in the world frame at the cycle time ``t`` (0 <= t < T_cycle).
+
+    Args:
+        p: The gait.
+        t: Cycle time (s), symbolic.
+        step: 0 or 1 to build the expressions of that step only (``t`` must lie in it), or
+            ``None`` for the whole cycle (selected by ``if_else`` on ``t``).
+        hips: Replaces the torso splines: ``t`` -> the hip midpoint in the world (the optimiser's).
 
     Returns ``torso_hips`` (the hip-joint midpoint: x_t, y_t, z_t), ``l_sole``, ``r_sole`` (3 each),
     and ``stance`` (0: right sole in step 0, 1: left sole in step 1), ``double`` (1 in double support).
     """
     sp = p.splines()
     L, T, w = p.step_length, p.step_time, p.foot_separation / 2
-    step = ca.if_else(t < T, 0, 1)
-    tau = t - step * T
-    swinging = tau >= p.t2
+    k = ca.if_else(t < T, 0, 1) if step is None else step
+
+    def sel(a: object, b: object) -> object:  # step 0 -> a, step 1 -> b
+        return (a if k == 0 else b) if step is not None else ca.if_else(k == 0, a, b)
+
+    tau = t - k * T  # t - T rounds below t2 at t = T + t2 (0.6 - 0.5 < 0.1): compare with a tolerance
+    swinging = tau >= p.t2 - EPS
     x_sw = ca.if_else(swinging, sp["x_f"].sx(tau), -L)
     z_sw = ca.if_else(swinging, sp["z_f"].sx(tau), 0.0)
-    stance_x = step * L
     # step 0: right stance at x = 0, left swings -L -> L; step 1: left stance at L, right swings 0 -> 2L
-    left = ca.vertcat(ca.if_else(step == 0, x_sw, L), w, ca.if_else(step == 0, z_sw, 0.0))
-    right = ca.vertcat(ca.if_else(step == 0, 0.0, L + x_sw), -w, ca.if_else(step == 0, 0.0, z_sw))
-    hips = ca.vertcat(stance_x + sp["x_t"].sx(tau), sp["y_t"].sx(t), sp["z_t"].sx(tau))
-    return {"torso_hips": hips, "l_sole": left, "r_sole": right, "stance": step, "double": 1 - swinging}
+    left = ca.vertcat(sel(x_sw, L), w, sel(z_sw, 0.0))
+    right = ca.vertcat(sel(0.0, L + x_sw), -w, sel(0.0, z_sw))
+    if hips is None:
+        hips_t = ca.vertcat(k * L + sp["x_t"].sx(tau), sp["y_t"].sx(t), sp["z_t"].sx(tau))
+    else:
+        hips_t = hips(t)
+    return {"torso_hips": hips_t, "l_sole": left, "r_sole": right, "stance": k, "double": 1 - swinging}
 
 
 def published_vs_constraints(p: GaitParameters) -> dict[str, dict[str, float]]:

@@ -76,6 +76,9 @@ def atomic_folder(target: Path, fill: Callable[[Path], None], keep: tuple[str, .
     tmp = Path(tempfile.mkdtemp(dir=target.parent, prefix=f".{target.name}.tmp"))
     try:
         fill(tmp)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes it private; a results folder is not
         if target.is_dir():
             for name in keep:
                 if (target / name).exists() and not (tmp / name).exists():

@@ -32,7 +32,9 @@ class Piece:
             return (3 * a * t + 2 * b) * t + c
         if order == 2:
             return 6 * a * t + 2 * b
-        return 6 * a + 0 * t
+        if order == 3:
+            return 6 * a + 0 * t
+        return 0 * t
 
 
 @dataclass(frozen=True)
@@ -55,7 +57,7 @@ class Spline:
         """Symbolic evaluation (nested ``if_else`` on ``t``), differentiable by CasADi."""
         out = self.pieces[-1].value(t, order)
         for p in reversed(self.pieces[:-1]):
-            out = ca.if_else(t < p.end, p.value(t, order), out)
+            out = ca.if_else(t < p.end - 1e-12, p.value(t, order), out)  # rounding below a knot: the next piece
         return out
 
     def __call__(self, t: object, order: int = 0) -> np.ndarray:

@@ -169,3 +169,81 @@ def pin_mass_distribution(model: pin.Model, data: pin.Data) -> tuple[float, np.n
     com = sum(m * c for m, c, _ in bodies) / mass
     inertia = sum(Ic + m * ((c - com) @ (c - com) * np.eye(3) - np.outer(c - com, c - com)) for m, c, Ic in bodies)
     return mass, com, inertia
+
+
+# --- gait tests: problem files, reference splines, Pinocchio ZMP, PNG files ----------------------
+def write_problem(folder: Path, name: str, text: str) -> Path:
+    """Write the TOML ``text`` as ``folder/<name>.toml`` and return its path."""
+    path = Path(folder) / f"{name}.toml"
+    path.write_text(text)
+    return path
+
+
+def reference_spline(
+    knots: tuple[float, ...], values: tuple[float, ...], end_slopes: tuple[float, float] | None = None
+) -> object:
+    """An independent C2 cubic spline (the textbook second-derivative, "moments", formulation):
+    clamped with ``end_slopes`` (start, end), or periodic when ``end_slopes`` is None.
+
+    Returns ``f(t, order=0)`` evaluating the spline or its first two derivatives (numpy).
+    """
+    x, y = np.asarray(knots, dtype=float), np.asarray(values, dtype=float)
+    n, h = len(x) - 1, np.diff(x)
+    A, r = np.zeros((n + 1, n + 1)), np.zeros(n + 1)
+    for i in range(1, n):
+        A[i, i - 1 : i + 2] = h[i - 1], 2 * (h[i - 1] + h[i]), h[i]
+        r[i] = 6 * ((y[i + 1] - y[i]) / h[i] - (y[i] - y[i - 1]) / h[i - 1])
+    if end_slopes is None:  # M_0 = M_n, and the slope condition across the period at knot 0
+        A[0, 0] = 2 * (h[n - 1] + h[0])
+        A[0, 1] += h[0]
+        A[0, n - 1] += h[n - 1]  # the same entry as the previous one when n = 2
+        r[0] = 6 * ((y[1] - y[0]) / h[0] - (y[n] - y[n - 1]) / h[n - 1])
+        A[n, [0, n]] = 1.0, -1.0
+    else:
+        v0, vn = end_slopes
+        A[0, :2], r[0] = (2 * h[0], h[0]), 6 * ((y[1] - y[0]) / h[0] - v0)
+        A[n, n - 1 :], r[n] = (h[n - 1], 2 * h[n - 1]), 6 * (vn - (y[n] - y[n - 1]) / h[n - 1])
+    M = np.linalg.solve(A, r)
+
+    def f(t: object, order: int = 0) -> np.ndarray:
+        t = np.asarray(t, dtype=float)
+        i = np.clip(np.searchsorted(x[1:-1], t, side="right"), 0, n - 1)
+        a, b, hi = x[i + 1] - t, t - x[i], h[i]
+        c0, c1 = y[i] / hi - M[i] * hi / 6, y[i + 1] / hi - M[i + 1] * hi / 6
+        if order == 0:
+            return M[i] * a**3 / (6 * hi) + M[i + 1] * b**3 / (6 * hi) + c0 * a + c1 * b
+        if order == 1:
+            return -M[i] * a**2 / (2 * hi) + M[i + 1] * b**2 / (2 * hi) - c0 + c1
+        return M[i] * a / hi + M[i + 1] * b / hi
+
+    return f
+
+
+def pin_to_naoqi(model: pin.Model, v: np.ndarray) -> np.ndarray:
+    """A Pinocchio velocity-space vector (e.g. ``pin.rnea``'s torques) in NAOqi joint order."""
+    return np.array([v[model.joints[model.getJointId(name)].idx_v] for name in NAOQI_JOINTS])
+
+
+def pin_zmp(model: pin.Model, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, g: float = 9.81) -> np.ndarray:
+    """ZMP (x, y) and vertical ground force of a model rooted (fixed) at a sole, from Pinocchio's
+    centroidal momentum rate: the ground wrench is f = m (c'' - g_vec), n_O = c x f + dL_G/dt, plus
+    the gravity of the fixed root link (``model.inertias[0]``, which Pinocchio's centroidal
+    quantities leave out); then x = -n_y / f_z, y = n_x / f_z."""
+    data = model.createData()
+    x, v, a = (pin_configuration(model, u) for u in (q, qd, qdd))
+    pin.computeCentroidalMomentumTimeVariation(model, data, x, v, a)
+    gv = np.array([0.0, 0.0, -g])
+    f_moving = data.dhg.linear - data.mass[0] * gv
+    root = model.inertias[0]  # the root joint is the world frame: its lever is in world axes
+    f = f_moving - root.mass * gv
+    n = np.cross(data.com[0], f_moving) + data.dhg.angular - np.cross(root.lever, root.mass * gv)
+    return np.array([-n[1] / f[2], n[0] / f[2], f[2]])
+
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def is_png(path: Path) -> bool:
+    """Whether the file starts with the 8-byte PNG signature and holds an IHDR chunk after it."""
+    head = Path(path).read_bytes()[:16]
+    return head[:8] == PNG_SIGNATURE and head[12:16] == b"IHDR"
