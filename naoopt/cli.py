@@ -59,38 +59,53 @@ def _codegen(args: argparse.Namespace) -> int:
 
 
 def _analyse(args: argparse.Namespace) -> int:
-    from dataclasses import asdict
-    from pathlib import Path
+    from .pipeline import run_analyse
 
-    from . import analysis, gait, report
-    from .problem import load_problem
-
-    problem = load_problem(args.problem)
-    a = analysis.analyse(problem)
-    target = Path(args.out) / problem.name
-
-    def fill(folder: Path) -> None:
-        report.write_csv(folder / "baseline.csv", a)
-        summary = {
-            "problem": problem.name,
-            "model": a.robot.name,
-            "samples": problem.samples,
-            "gait": asdict(problem.gait),
-            "baseline": a.summary(),
-            "spline_jumps": gait.breakpoint_jumps(problem.gait),
-            "constraints_vs_published": gait.published_vs_constraints(problem.gait),
-        }
-        report.write_json(folder / "summary.json", summary)
-        report.plot_all(folder, {"baseline": a})
-
-    report.atomic_folder(target, fill)
+    a, target = run_analyse(args.problem, args.out)
     s = a.summary()
-    print(f"{problem.name} on {a.robot.name}: {problem.samples} samples over {problem.gait.cycle_time} s")
+    print(f"{a.problem.name} on {a.robot.name}: {a.problem.samples} samples over {a.gait.cycle_time} s")
     print(
         f"  energy {s['energy']:.4f} J per cycle, min ZMP margin {s['zmp']['min_margin'] * 1000:.2f} mm "
         f"({s['zmp']['samples_outside']} samples outside), knees {s['knee']['min']:.3f}..{s['knee']['max']:.3f} rad"
     )
     print(f"  wrote {target}")
+    return 0
+
+
+def _optimise(args: argparse.Namespace) -> int:
+    from .pipeline import run_optimise, table
+
+    summary, target, ok = run_optimise(args.problem, args.out, quiet=args.quiet, jit=args.jit or None)
+    print(table(summary))
+    if not ok:
+        print(f"naoopt: optimisation failed: {summary['solver']['status']}", file=sys.stderr)
+        for v in summary["violations"]:
+            print(
+                f"  {v['constraint']}: {v['samples']} samples, t = {v['from_t']:.3f}..{v['to_t']:.3f} s, "
+                f"by up to {v['max_by']:.3g}",
+                file=sys.stderr,
+            )
+        print(f"  the failed attempt is in {target}; earlier results are untouched", file=sys.stderr)
+        return 1
+    print(f"wrote {target}")
+    return 0
+
+
+def _compare(args: argparse.Namespace) -> int:
+    import json
+    from pathlib import Path
+
+    from .errors import InputError
+    from .pipeline import table
+
+    path = Path(args.folder) / "summary.json"
+    if not path.is_file():
+        raise InputError("folder", "a results folder with a summary.json (from 'naoopt optimise')", str(args.folder))
+    try:
+        summary = json.loads(path.read_text())
+        print(table(summary))
+    except (json.JSONDecodeError, KeyError, TypeError) as exc:
+        raise InputError("folder", f"a readable summary.json ({exc})", str(path)) from None
     return 0
 
 
@@ -112,6 +127,15 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("problem", help="a problem file, e.g. problems/paper_walk.toml")
     a.add_argument("--out", default="results", help="parent folder of the results (default: results)")
     a.set_defaults(func=_analyse)
+    o = sub.add_parser("optimise", help="minimum-torque torso under ZMP limits; compares with the paper's gait")
+    o.add_argument("problem", help="a problem file, e.g. problems/paper_walk.toml")
+    o.add_argument("--out", default="results", help="parent folder of the results (default: results)")
+    o.add_argument("--quiet", action="store_true", help="no IPOPT iteration log")
+    o.add_argument("--jit", action="store_true", help="compile the NLP's functions (slow to build)")
+    o.set_defaults(func=_optimise)
+    cmp = sub.add_parser("compare", help="re-print the comparison table of a results folder")
+    cmp.add_argument("folder", help="e.g. results/paper_walk")
+    cmp.set_defaults(func=_compare)
     b = sub.add_parser("bench", help="benchmarks measured side by side")
     b.add_argument("what", choices=["kinematics", "dynamics", "codegen"])
     b.add_argument("--model", default=None, help="paper, nao_v5 or a URDF (default: nao_v5; dynamics: both)")

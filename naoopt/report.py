@@ -151,7 +151,7 @@ def plot_all(folder: Path, gaits: dict[str, Analysis]) -> list[str]:
     fig, axes = plt.subplots(2, 2, figsize=(10, 6))
     for label, a in gaits.items():
         d = a.data
-        for k, c in enumerate("xyz"):
+        for k in range(3):
             axes.ravel()[k].plot(a.t, d["torso"][:, k], label=f"torso {label}")
         axes[1, 1].plot(d["torso"][:, 0], d["torso"][:, 1], label=f"torso {label}")
     for name, style in (("l_sole", "--"), ("r_sole", ":")):

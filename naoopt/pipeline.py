@@ -1,0 +1,174 @@
+"""The commands' work: analyse a problem's gait, optimise it, verify it densely, write the results.
+
+``results/<problem>/`` holds ``baseline.csv`` (the paper's splines through the model),
+``optimised.csv`` (after ``naoopt optimise``), ``summary.json`` and the plots. A failed
+optimisation is written to ``results/<problem>.failed/`` and never touches the earlier result.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+from . import analysis, gait, models, report
+from .analysis import Analysis
+from .models import JOINT_NAMES
+from .optimise import Result, Settings, optimise
+from .problem import Problem, load_problem
+
+VERIFY_FACTOR = 10
+
+
+def cost(a: Analysis, settings: Settings) -> float:
+    """The optimiser's objective evaluated on an analysed gait (same grid, same weights)."""
+    dt = a.t[1] - a.t[0]
+    tau = a.data["tau"]
+    if settings.cost == "torque":
+        return float(np.sum(np.array(settings.weights) * tau**2) * dt)
+    power = np.sum(tau * a.data["qd"], axis=1)
+    return float(np.sum(np.sqrt(power**2 + settings.energy_smoothing**2)) * dt)
+
+
+def _base_summary(problem: Problem, a: Analysis) -> dict[str, object]:
+    return {
+        "problem": problem.name,
+        "model": a.robot.name,
+        "samples": problem.samples,
+        "gait": asdict(problem.gait),
+        "baseline": a.summary(),
+        "spline_jumps": gait.breakpoint_jumps(problem.gait),
+        "constraints_vs_published": gait.published_vs_constraints(problem.gait),
+    }
+
+
+def run_analyse(problem_path: object, out: object) -> tuple[Analysis, Path]:
+    """``naoopt analyse``: the problem's gait through its model, written to ``out/<problem>/``."""
+    problem = load_problem(problem_path)
+    a = analysis.analyse(problem)
+    target = Path(str(out)) / problem.name
+
+    def fill(folder: Path) -> None:
+        report.write_csv(folder / "baseline.csv", a)
+        report.write_json(folder / "summary.json", _base_summary(problem, a))
+        report.plot_all(folder, {"baseline": a})
+
+    report.atomic_folder(target, fill)
+    return a, target
+
+
+def verify(problem: Problem, settings: Settings, result: Result, robot: models.Robot) -> dict[str, object]:
+    """The optimised gait re-evaluated at ``VERIFY_FACTOR`` times the solver's sample count."""
+    n = VERIFY_FACTOR * problem.samples
+    dense = analysis.analyse(problem, robot, samples=n, hips=(result.spline.hips, result.params), check=False)
+    q, tau = dense.data["q"], dense.data["tau"]
+    lim = np.array(settings.torque_limits)
+    joint_excess = np.maximum(robot.lower - q, q - robot.upper)
+    knee_excess = problem.knee_margin - q[:, [3, 9]]
+    return {
+        "samples": n,
+        "min_zmp_margin": float(np.min(dense.margins)),
+        "required_zmp_margin": settings.zmp_margin,
+        "samples_below_margin": int(np.sum(dense.margins < settings.zmp_margin - 1e-6)),
+        "samples_outside_polygon": int(np.sum(dense.margins < 0)),
+        "max_torque_excess": float(np.max(np.abs(tau) - lim)),
+        "max_joint_limit_excess": float(np.max(joint_excess)),
+        "max_knee_margin_excess": float(np.max(knee_excess)),
+        "min_vertical_reaction": float(np.min(dense.data["fz"])),
+        "min_reach": float(np.min(dense.data["reach"])),
+    }
+
+
+def violated(result: Result) -> list[dict[str, object]]:
+    """The solver-grid violations grouped by constraint: count, times, largest amount."""
+    groups: dict[str, list[dict[str, object]]] = {}
+    for v in result.grid_violations:
+        groups.setdefault(str(v["constraint"]), []).append(v)
+    return [
+        {
+            "constraint": k,
+            "samples": len(v),
+            "from_t": min(x["t"] for x in v),
+            "to_t": max(x["t"] for x in v),
+            "max_by": max(x["by"] for x in v),
+        }
+        for k, v in sorted(groups.items())
+    ]
+
+
+def run_optimise(
+    problem_path: object, out: object, quiet: bool = False, jit: bool | None = None
+) -> tuple[dict, Path, bool]:
+    """``naoopt optimise``: returns (summary, folder written, success)."""
+    problem = load_problem(problem_path)
+    robot = models.load(problem.model)
+    settings = Settings.from_table(problem.optimise, robot)
+    base = analysis.analyse(problem, robot)
+    result = optimise(problem, quiet=quiet, jit=jit, robot=robot)
+    opt = analysis.analyse(problem, robot, hips=(result.spline.hips, result.params), check=False)
+    summary = _base_summary(problem, base)
+    summary["baseline"]["cost"] = cost(base, settings)
+    summary["optimised"] = {**opt.summary(), "cost": cost(opt, settings)}
+    summary["settings"] = {k: v for k, v in asdict(settings).items()}
+    summary["solver"] = {
+        "status": result.status,
+        "success": result.success,
+        "iterations": result.iterations,
+        "wall_time": result.wall_time,
+        "objective": result.objective,
+        "start_objective": result.initial_objective,
+        "timings": result.timings(),
+        "torso_knots": list(result.spline.knots),
+        "torso_parameters": list(result.params),
+    }
+    summary["verification"] = verify(problem, settings, result, robot)
+    problems = violated(result)
+    summary["violations"] = problems
+    ok = result.success and not problems
+    target = Path(str(out)) / (problem.name if ok else f"{problem.name}.failed")
+
+    def fill(folder: Path) -> None:
+        report.write_csv(folder / "baseline.csv", base)
+        report.write_csv(folder / "optimised.csv", opt)
+        report.write_json(folder / "summary.json", summary)
+        report.plot_all(folder, {"paper": base, "optimised": opt})
+        if not ok:
+            (folder / "FAILED").write_text(f"{result.status}\n" + "".join(f"{v}\n" for v in problems))
+
+    report.atomic_folder(target, fill)
+    return summary, target, ok
+
+
+def table(summary: dict) -> str:
+    """The side-by-side comparison of the paper's gait and the optimised one."""
+    b, o = summary["baseline"], summary.get("optimised")
+    if o is None:
+        return "no optimised gait in this folder: run 'naoopt optimise' on its problem"
+
+    def pct(x: float, y: float) -> str:
+        return f"{100 * (y - x) / x:+7.1f}%" if x else "    n/a"
+
+    lines = [
+        f"{summary['problem']} on {summary['model']}: {summary['samples']} samples, solver {summary['solver']['status']} "
+        f"in {summary['solver']['iterations']} iterations, {summary['solver']['wall_time']:.2f} s",
+        f"{'':22s}{'paper':>11s}{'optimised':>11s}{'change':>9s}",
+        f"{'cost (objective)':22s}{b['cost']:11.4f}{o['cost']:11.4f}{pct(b['cost'], o['cost'])}",
+        f"{'energy |tau.qd| (J)':22s}{b['energy']:11.4f}{o['energy']:11.4f}{pct(b['energy'], o['energy'])}",
+        f"{'min ZMP margin (mm)':22s}{b['zmp']['min_margin'] * 1e3:11.2f}{o['zmp']['min_margin'] * 1e3:11.2f}",
+        f"{'RMS torque (N m)':22s}{'':>11s}",
+    ]
+    for j in JOINT_NAMES:
+        x, y = b["torque"][j]["rms"], o["torque"][j]["rms"]
+        lines.append(f"  {j:20s}{x:11.4f}{y:11.4f}{pct(x, y)}")
+    lines.append(f"{'peak torque (N m)':22s}")
+    for j in JOINT_NAMES:
+        x, y = b["torque"][j]["peak"], o["torque"][j]["peak"]
+        lines.append(f"  {j:20s}{x:11.4f}{y:11.4f}{pct(x, y)}")
+    v = summary["verification"]
+    lines.append(
+        f"verified at {v['samples']} samples: min ZMP margin {v['min_zmp_margin'] * 1e3:.2f} mm "
+        f"(required {v['required_zmp_margin'] * 1e3:.1f}), {v['samples_below_margin']} samples below it, "
+        f"torque excess {v['max_torque_excess']:.3g} N m, joint-limit excess {v['max_joint_limit_excess']:.3g} rad"
+    )
+    return "\n".join(lines)
