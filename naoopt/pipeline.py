@@ -149,9 +149,10 @@ def table(summary: dict) -> str:
     def pct(x: float, y: float) -> str:
         return f"{100 * (y - x) / x:+7.1f}%" if x else "    n/a"
 
+    sv = summary["solver"]
     lines = [
-        f"{summary['problem']} on {summary['model']}: {summary['samples']} samples, solver {summary['solver']['status']} "
-        f"in {summary['solver']['iterations']} iterations, {summary['solver']['wall_time']:.2f} s",
+        f"{summary['problem']} on {summary['model']}: {summary['samples']} samples, solver {sv['status']} "
+        f"in {sv['iterations']} iterations, {sv['wall_time']:.2f} s",
         f"{'':22s}{'paper':>11s}{'optimised':>11s}{'change':>9s}",
         f"{'cost (objective)':22s}{b['cost']:11.4f}{o['cost']:11.4f}{pct(b['cost'], o['cost'])}",
         f"{'energy |tau.qd| (J)':22s}{b['energy']:11.4f}{o['energy']:11.4f}{pct(b['energy'], o['energy'])}",
