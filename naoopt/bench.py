@@ -150,3 +150,28 @@ def bench_dynamics(robots: list[Robot], support: str = "r_sole", n: int = 200) -
             )
         lines.append(f"    Pinocchio from Python  : rnea {t_pin_id * 1e6:8.2f} us, crba {t_pin_M * 1e6:8.2f} us")
     return "\n".join(lines)
+
+
+def bench_optimise(problem_path: str, sizes: tuple[int, ...] = (25, 50, 100, 200, 400)) -> str:
+    """The paper's problem solved with CasADi's MX evaluator and expanded to SX, and the growth with samples."""
+    from dataclasses import replace
+
+    from .optimise import optimise
+    from .problem import load_problem
+
+    base = load_problem(problem_path)
+    lines = [f"optimise benchmark: {base.name}; times per solve (s); per iteration: function evaluations | IPOPT"]
+    for n in sizes:
+        problem = replace(base, samples=n)
+        for expand in (False, True):
+            r = optimise(problem, quiet=True, expand=expand)
+            tm, it = r.timings(), max(1, r.iterations)
+            lines.append(
+                f"  {n:4d} samples, {'SX (expanded)' if expand else 'MX (mapped)  '}: {r.status}, "
+                f"{r.iterations:3d} it, build {r.stats['t_build']:6.2f} s, solve {r.wall_time:6.2f} s, per iteration "
+                f"{tm['function_evaluations'] / it * 1e3:7.1f} ms | "
+                f"{tm['solver_and_linear_algebra'] / it * 1e3:6.1f} ms; "
+                f"Hessian {float(r.stats.get('t_wall_nlp_hess_l', 0)) / it * 1e3:7.1f} ms/it; "
+                f"objective {r.objective:.5f}"
+            )
+    return "\n".join(lines)

@@ -7,6 +7,7 @@ optimisation is written to ``results/<problem>.failed/`` and never touches the e
 
 from __future__ import annotations
 
+import json
 from dataclasses import asdict
 from pathlib import Path
 
@@ -14,11 +15,14 @@ import numpy as np
 
 from . import analysis, gait, models, report
 from .analysis import Analysis
+from .errors import InputError
 from .models import JOINT_NAMES
 from .optimise import Result, Settings, optimise
-from .problem import Problem, load_problem
+from .problem import Problem, ProblemFileError, load_problem
 
 VERIFY_FACTOR = 10
+#: What ``naoopt optimise`` adds to ``summary.json``; ``naoopt analyse`` keeps it.
+OPTIMISED_KEYS = ("optimised", "settings", "solver", "verification", "violations")
 
 
 def cost(a: Analysis, settings: Settings) -> float:
@@ -49,12 +53,20 @@ def run_analyse(problem_path: object, out: object) -> tuple[Analysis, Path]:
     a = analysis.analyse(problem)
     target = Path(str(out)) / problem.name
 
+    previous = target / "summary.json"
+
     def fill(folder: Path) -> None:
         report.write_csv(folder / "baseline.csv", a)
-        report.write_json(folder / "summary.json", _base_summary(problem, a))
+        summary = _base_summary(problem, a)
+        if previous.is_file():  # carry an earlier optimisation over (its CSV and figures of record)
+            old = json.loads(previous.read_text())
+            summary.update({k: old[k] for k in OPTIMISED_KEYS if k in old})
+            if "cost" in old.get("baseline", {}):
+                summary["baseline"]["cost"] = old["baseline"]["cost"]
+        report.write_json(folder / "summary.json", summary)
         report.plot_all(folder, {"baseline": a})
 
-    report.atomic_folder(target, fill)
+    report.atomic_folder(target, fill, keep=("optimised.csv",))
     return a, target
 
 
@@ -64,31 +76,40 @@ def verify(problem: Problem, settings: Settings, result: Result, robot: models.R
     dense = analysis.analyse(problem, robot, samples=n, hips=(result.spline.hips, result.params), check=False)
     q, tau = dense.data["q"], dense.data["tau"]
     lim = np.array(settings.torque_limits)
-    joint_excess = np.maximum(robot.lower - q, q - robot.upper)
-    knee_excess = problem.knee_margin - q[:, [3, 9]]
+    reach = np.min(dense.data["reach"], axis=1)
+    defined = reach >= 0  # where a leg is out of reach, nothing else is defined
+    m = np.where(defined, dense.margins, -np.inf)
+    joint_excess = np.maximum(robot.lower - q, q - robot.upper)[defined]
+    knee_excess = (problem.knee_margin - q[:, [3, 9]])[defined]
+    torque_excess = (np.abs(tau) - lim)[defined]
+
+    def worst(x: np.ndarray, fn: object) -> float | None:
+        return float(fn(x)) if x.size else None  # type: ignore[operator]
+
     return {
         "samples": n,
-        "min_zmp_margin": float(np.min(dense.margins)),
+        "samples_out_of_reach": int(np.sum(~defined)),
+        "min_reach": float(np.min(reach)),
+        "min_zmp_margin": worst(m[defined], np.min),
         "required_zmp_margin": settings.zmp_margin,
-        "samples_below_margin": int(np.sum(dense.margins < settings.zmp_margin - 1e-6)),
-        "samples_outside_polygon": int(np.sum(dense.margins < 0)),
-        "max_torque_excess": float(np.max(np.abs(tau) - lim)),
-        "max_joint_limit_excess": float(np.max(joint_excess)),
-        "max_knee_margin_excess": float(np.max(knee_excess)),
-        "min_vertical_reaction": float(np.min(dense.data["fz"])),
-        "min_reach": float(np.min(dense.data["reach"])),
+        "samples_below_margin": int(np.sum(m < settings.zmp_margin - 1e-6)),
+        "samples_outside_polygon": int(np.sum(m < 0)),
+        "max_torque_excess": worst(torque_excess, np.max),
+        "max_joint_limit_excess": worst(joint_excess, np.max),
+        "max_knee_margin_excess": worst(knee_excess, np.max),
+        "min_vertical_reaction": worst(dense.data["fz"][defined], np.min),
     }
 
 
 def violated(result: Result) -> list[dict[str, object]]:
-    """The solver-grid violations grouped by constraint: count, times, largest amount."""
+    """The solver-grid violations grouped by constraint: samples (distinct times), times, largest amount."""
     groups: dict[str, list[dict[str, object]]] = {}
     for v in result.grid_violations:
         groups.setdefault(str(v["constraint"]), []).append(v)
     return [
         {
             "constraint": k,
-            "samples": len(v),
+            "samples": len({x["t"] for x in v}),
             "from_t": min(x["t"] for x in v),
             "to_t": max(x["t"] for x in v),
             "max_by": max(x["by"] for x in v),
@@ -103,7 +124,12 @@ def run_optimise(
     """``naoopt optimise``: returns (summary, folder written, success)."""
     problem = load_problem(problem_path)
     robot = models.load(problem.model)
-    settings = Settings.from_table(problem.optimise, robot)
+    try:
+        settings = Settings.from_table(problem.optimise, robot)
+    except ProblemFileError:
+        raise
+    except InputError as exc:
+        raise ProblemFileError(problem.path, exc.argument, exc.expected, exc.got) from None
     base = analysis.analyse(problem, robot)
     result = optimise(problem, quiet=quiet, jit=jit, robot=robot)
     opt = analysis.analyse(problem, robot, hips=(result.spline.hips, result.params), check=False)
@@ -124,6 +150,17 @@ def run_optimise(
     }
     summary["verification"] = verify(problem, settings, result, robot)
     problems = violated(result)
+    dense = summary["verification"]
+    if dense["samples_out_of_reach"]:  # between the solver's samples a leg overstretches
+        problems.append(
+            {
+                "constraint": "reach between samples",
+                "samples": dense["samples_out_of_reach"],
+                "from_t": 0.0,
+                "to_t": problem.gait.cycle_time,
+                "max_by": -dense["min_reach"],
+            }
+        )
     summary["violations"] = problems
     ok = result.success and not problems
     target = Path(str(out)) / (problem.name if ok else f"{problem.name}.failed")
@@ -138,6 +175,10 @@ def run_optimise(
 
     report.atomic_folder(target, fill)
     return summary, target, ok
+
+
+def _g(x: float | None) -> str:
+    return "n/a" if x is None else f"{x:.3g}"
 
 
 def table(summary: dict) -> str:
@@ -168,8 +209,9 @@ def table(summary: dict) -> str:
         lines.append(f"  {j:20s}{x:11.4f}{y:11.4f}{pct(x, y)}")
     v = summary["verification"]
     lines.append(
-        f"verified at {v['samples']} samples: min ZMP margin {v['min_zmp_margin'] * 1e3:.2f} mm "
+        f"verified at {v['samples']} samples: min ZMP margin {(v['min_zmp_margin'] or float('nan')) * 1e3:.2f} mm "
         f"(required {v['required_zmp_margin'] * 1e3:.1f}), {v['samples_below_margin']} samples below it, "
-        f"torque excess {v['max_torque_excess']:.3g} N m, joint-limit excess {v['max_joint_limit_excess']:.3g} rad"
+        f"torque excess {_g(v['max_torque_excess'])} N m, joint-limit excess {_g(v['max_joint_limit_excess'])} rad, "
+        f"{v.get('samples_out_of_reach', 0)} samples out of reach"
     )
     return "\n".join(lines)

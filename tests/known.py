@@ -247,3 +247,56 @@ def is_png(path: Path) -> bool:
     """Whether the file starts with the 8-byte PNG signature and holds an IHDR chunk after it."""
     head = Path(path).read_bytes()[:16]
     return head[:8] == PNG_SIGNATURE and head[12:16] == b"IHDR"
+
+
+# --- optimiser tests: variants of the repository's problem files ---------------------------------
+PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
+
+
+def _toml_value(v: object) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    return repr(v)
+
+
+def problem_variant(
+    source: str,
+    samples: int,
+    optimise: dict[str, object] | None = None,
+    weights: dict[str, float] | None = None,
+) -> str:
+    """The text of ``problems/<source>.toml`` with another sample count, the ``[optimise]`` keys in
+    ``optimise`` replaced (or added), and an ``[optimise.weights]`` table if ``weights``.
+
+    The file's ``[optimise]`` table must be its last table (so appended keys belong to it)."""
+    import re
+    import tomllib
+
+    text = (PROBLEMS / f"{source}.toml").read_text()
+    tables = re.findall(r"^\[([^\]]+)\]", text, flags=re.M)
+    assert tables[-1] == "optimise", f"{source}.toml: [optimise] is not the last table"
+    text, n = re.subn(r"^samples\s*=\s*\d+", f"samples = {samples}", text, flags=re.M)
+    assert n == 1, f"{source}.toml: no top-level 'samples' line"
+    optimise = optimise or {}
+    head, sep, table = text.rpartition("\n[optimise]")
+    for key in optimise:  # only within the [optimise] table
+        table = re.sub(rf"^{re.escape(key)}\s*=.*$\n?", "", table, flags=re.M)
+    text = head + sep + table.rstrip("\n") + "\n" + "".join(f"{k} = {_toml_value(v)}\n" for k, v in optimise.items())
+    if weights is not None:
+        text += "\n[optimise.weights]\n" + "".join(f"{j} = {_toml_value(w)}\n" for j, w in weights.items())
+    data = tomllib.loads(text)  # the variant must still be valid TOML with what was asked for
+    assert data["samples"] == samples
+    assert all(data["optimise"][k] == v for k, v in optimise.items())
+    return text
+
+
+def mirror_q(q: np.ndarray) -> np.ndarray:
+    """The mirror image (left <-> right) of a NAOqi joint vector: the legs swapped, the roll joints
+    (HipRoll, AnkleRoll) negated, the pitch and yaw-pitch joints unchanged."""
+    q = np.asarray(q, dtype=float)
+    out = np.concatenate([q[6:12], q[0:6]])
+    for name in ("LHipRoll", "LAnkleRoll", "RHipRoll", "RAnkleRoll"):
+        out[NAOQI_JOINTS.index(name)] *= -1
+    return out
