@@ -153,7 +153,9 @@ def bench_dynamics(robots: list[Robot], support: str = "r_sole", n: int = 200) -
 
 
 def bench_optimise(problem_path: str, sizes: tuple[int, ...] = (25, 50, 100, 200, 400)) -> str:
-    """The paper's problem solved with CasADi's MX evaluator and expanded to SX, and the growth with samples."""
+    """The paper's problem solved with CasADi's MX evaluator, expanded to SX, and with compiled per-sample
+    derivatives (:mod:`naoopt.optimise_compiled`; its one-off gcc time is in the first 'build'), and the
+    growth with the sample count."""
     from dataclasses import replace
 
     from .optimise import optimise
@@ -163,11 +165,11 @@ def bench_optimise(problem_path: str, sizes: tuple[int, ...] = (25, 50, 100, 200
     lines = [f"optimise benchmark: {base.name}; times per solve (s); per iteration: function evaluations | IPOPT"]
     for n in sizes:
         problem = replace(base, samples=n)
-        for expand in (False, True):
-            r = optimise(problem, quiet=True, expand=expand)
+        for mode in ("MX (mapped)  ", "SX (expanded)", "compiled C   "):
+            r = optimise(problem, quiet=True, expand=mode.startswith("SX"), compiled=mode.startswith("compiled"))
             tm, it = r.timings(), max(1, r.iterations)
             lines.append(
-                f"  {n:4d} samples, {'SX (expanded)' if expand else 'MX (mapped)  '}: {r.status}, "
+                f"  {n:4d} samples, {mode}: {r.status}, "
                 f"{r.iterations:3d} it, build {r.stats['t_build']:6.2f} s, solve {r.wall_time:6.2f} s, per iteration "
                 f"{tm['function_evaluations'] / it * 1e3:7.1f} ms | "
                 f"{tm['solver_and_linear_algebra'] / it * 1e3:6.1f} ms; "

@@ -78,7 +78,9 @@ def _analyse(args: argparse.Namespace) -> int:
 def _optimise(args: argparse.Namespace) -> int:
     from .pipeline import run_optimise, table
 
-    summary, target, ok = run_optimise(args.problem, args.out, quiet=args.quiet, jit=args.jit or None)
+    summary, target, ok = run_optimise(
+        args.problem, args.out, quiet=args.quiet, jit=args.jit or None, compiled=args.compiled
+    )
     print(table(summary))
     if not ok:
         print(f"naoopt: optimisation failed: {summary['solver']['status']}", file=sys.stderr)
@@ -134,7 +136,12 @@ def build_parser() -> argparse.ArgumentParser:
     o.add_argument("problem", help="a problem file, e.g. problems/paper_walk.toml")
     o.add_argument("--out", default="results", help="parent folder of the results (default: results)")
     o.add_argument("--quiet", action="store_true", help="no IPOPT iteration log")
-    o.add_argument("--jit", action="store_true", help="compile the NLP's functions (slow to build)")
+    o.add_argument(
+        "--compiled",
+        action="store_true",
+        help="evaluate the exact derivatives as generated C (about 2 minutes of gcc once, then cached; ~10x faster)",
+    )
+    o.add_argument("--jit", action="store_true", help="let CasADi compile the whole NLP (impractical: > 10 min)")
     o.set_defaults(func=_optimise)
     cmp = sub.add_parser("compare", help="re-print the comparison table of a results folder")
     cmp.add_argument("folder", help="e.g. results/paper_walk")

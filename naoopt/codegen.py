@@ -19,12 +19,12 @@ import json
 import os
 import shutil
 import subprocess
-import tempfile
 from pathlib import Path
 
 import casadi as ca
 
 from . import dynamics, kinematics
+from ._files import atomic_folder
 from .errors import CompilerError, InputError, ModelError
 from .models import Robot
 
@@ -107,8 +107,8 @@ def generate(
     prefix = f"naoopt_{_c_name(robot.name)}_"
     base = prefix.rstrip("_")
     fns, omitted = functions(robot, support)
-    tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.tmp"))
-    try:
+
+    def fill(tmp: Path) -> None:
         cg = ca.CodeGenerator(f"{base}.c", {"with_header": True})
         manifest_fns = {}
         for key, f in fns.items():
@@ -143,16 +143,8 @@ def generate(
         (tmp / "example.c").write_text(_example(base, prefix))
         if compile_library:
             compile_shared(tmp / f"{base}.c", tmp / manifest["library"], flags)
-        if out.exists():
-            old = out.with_name(f".{out.name}.old")
-            shutil.rmtree(old, ignore_errors=True)
-            os.replace(out, old)
-            os.replace(tmp, out)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(tmp, out)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+
+    atomic_folder(out, fill)
     return out
 
 

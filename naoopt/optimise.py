@@ -301,7 +301,12 @@ class Builder:
 
 
 def optimise(
-    problem: Problem, quiet: bool = False, jit: bool | None = None, robot: Robot | None = None, expand: bool = False
+    problem: Problem,
+    quiet: bool = False,
+    jit: bool | None = None,
+    robot: Robot | None = None,
+    expand: bool = False,
+    compiled: bool = False,
 ) -> Result:
     """Solve the problem's NLP from the paper's torso splines.
 
@@ -312,6 +317,8 @@ def optimise(
         robot: Override the problem's model.
         expand: Expand the NLP into one SX graph before solving (2.5x faster iterations, but
             a longer build: worth it for repeated solves).
+        compiled: Evaluate the per-sample functions and their exact derivatives as generated C
+            (:mod:`naoopt.optimise_compiled`; compiled once per model and settings, then cached).
     """
     b = Builder(problem, robot)
     nlp, lbg, ubg, labels = b.build()
@@ -323,6 +330,9 @@ def optimise(
             "print_level": 0 if quiet else 5,
             "sb": "yes",
             "mu_strategy": "adaptive",
+            # the quantities are already O(1) in SI units; IPOPT's gradient-based scaling doubled
+            # the iterations on the paper's problem (29 -> 15 without it, same optimum)
+            "nlp_scaling_method": "none",
         },
         "print_time": False,
         "show_eval_warnings": False,  # IPOPT's trial points where a leg overstretches (NaN): it backtracks
@@ -331,6 +341,12 @@ def optimise(
     if use_jit:
         opts.update({"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O1"], "verbose": False}})
     t_build = time.perf_counter()
+    if compiled:
+        from . import optimise_compiled
+
+        nlp, extra = optimise_compiled.build(b, len(lbg))
+        opts.update(extra)
+        opts.update({"calc_lam_p": False, "calc_lam_x": False, "bound_consistency": False, "expand": False})
     solver = ca.nlpsol("torso", "ipopt", nlp, opts)
     t_build = time.perf_counter() - t_build
     p0 = b.spline.fit(problem.gait)

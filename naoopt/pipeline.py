@@ -119,7 +119,7 @@ def violated(result: Result) -> list[dict[str, object]]:
 
 
 def run_optimise(
-    problem_path: object, out: object, quiet: bool = False, jit: bool | None = None
+    problem_path: object, out: object, quiet: bool = False, jit: bool | None = None, compiled: bool = False
 ) -> tuple[dict, Path, bool]:
     """``naoopt optimise``: returns (summary, folder written, success)."""
     problem = load_problem(problem_path)
@@ -131,7 +131,7 @@ def run_optimise(
     except InputError as exc:
         raise ProblemFileError(problem.path, exc.argument, exc.expected, exc.got) from None
     base = analysis.analyse(problem, robot)
-    result = optimise(problem, quiet=quiet, jit=jit, robot=robot)
+    result = optimise(problem, quiet=quiet, jit=jit, robot=robot, compiled=compiled)
     opt = analysis.analyse(problem, robot, hips=(result.spline.hips, result.params), check=False)
     summary = _base_summary(problem, base)
     summary["baseline"]["cost"] = cost(base, settings)

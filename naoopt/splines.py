@@ -89,6 +89,16 @@ def _basis(t: float, order: int) -> np.ndarray:
     return np.array([[t**3, t**2, t, 1.0], [3 * t**2, 2 * t, 1.0, 0.0], [6 * t, 2.0, 0.0, 0.0]][order])
 
 
+def _value_rows(knots: tuple[float, ...], values: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray, int]:
+    """The 4n x 4n system with its first 2n rows set: each piece meets the values at its two ends."""
+    n = len(knots) - 1
+    A, rhs = np.zeros((4 * n, 4 * n)), np.zeros(4 * n)
+    for i in range(n):
+        for k, (t, v) in enumerate(((knots[i], values[i]), (knots[i + 1], values[i + 1]))):
+            A[2 * i + k, 4 * i : 4 * i + 4], rhs[2 * i + k] = _basis(t, 0), v
+    return A, rhs, 2 * n
+
+
 def clamped(knots: tuple[float, ...], values: tuple[float, ...], v_start: float, v_end: float) -> Spline:
     """The C2 cubic spline through ``values`` at ``knots`` with the end slopes given.
 
@@ -98,13 +108,7 @@ def clamped(knots: tuple[float, ...], values: tuple[float, ...], v_start: float,
     n = len(knots) - 1
     if n < 1 or len(values) != n + 1 or any(b <= a for a, b in zip(knots, knots[1:])):
         raise InputError("knots", "increasing times, one value each", f"{knots}, {values}")
-    A = np.zeros((4 * n, 4 * n))
-    rhs = np.zeros(4 * n)
-    r = 0
-    for i in range(n):
-        for t, v in ((knots[i], values[i]), (knots[i + 1], values[i + 1])):
-            A[r, 4 * i : 4 * i + 4], rhs[r] = _basis(t, 0), v
-            r += 1
+    A, rhs, r = _value_rows(knots, values)
     for i in range(n - 1):
         for order in (1, 2):
             A[r, 4 * i : 4 * i + 4] = _basis(knots[i + 1], order)
@@ -125,13 +129,7 @@ def periodic(knots: tuple[float, ...], values: tuple[float, ...]) -> Spline:
     n = len(knots) - 1
     if n < 2 or abs(values[0] - values[-1]) > 1e-12:
         raise InputError("values", "a closed sequence (first value = last value)", f"{values}")
-    A = np.zeros((4 * n, 4 * n))
-    rhs = np.zeros(4 * n)
-    r = 0
-    for i in range(n):
-        for t, v in ((knots[i], values[i]), (knots[i + 1], values[i + 1])):
-            A[r, 4 * i : 4 * i + 4], rhs[r] = _basis(t, 0), v
-            r += 1
+    A, rhs, r = _value_rows(knots, values)
     for i in range(n):
         j = (i + 1) % n
         for order in (1, 2):

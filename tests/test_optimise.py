@@ -362,3 +362,15 @@ def test_verify_counts_undefined_zmp_as_violations(problem, paper_robot):
     assert undefined > 0
     v = pipeline.verify(problem, s, r, paper_robot)
     assert v["samples_below_margin"] == int(np.sum(~(dense.margins >= s.zmp_margin - 1e-6)))
+
+
+def test_compiled_derivatives_give_the_same_solution(problem, paper_robot):
+    """The hand-assembled exact derivatives from generated C (chain rule through the torso's local
+    position, velocity and acceleration) against CasADi's own AD of the same NLP: same iterates.
+    Compiles the per-sample derivatives once (about 2 minutes of gcc, then cached)."""
+    a = optimise(problem, quiet=True, robot=paper_robot)
+    b = optimise(problem, quiet=True, robot=paper_robot, compiled=True)
+    assert a.success and b.success
+    assert a.iterations == b.iterations
+    assert abs(a.objective - b.objective) <= 1e-9 * a.objective
+    assert np.max(np.abs(a.params - b.params)) < 1e-8
