@@ -24,12 +24,14 @@ import casadi as ca
 import numpy as np
 
 from . import models
-from .analysis import SUPPORTS, motion_function, support_polygon
+from .analysis import SUPPORTS, analyse, motion_function, support_polygon
 from .errors import InputError
 from .gait import GaitParameters
 from .models import JOINT_NAMES, Robot
 from .problem import Problem
 
+#: Dense re-check: this many times the solver's samples.
+VERIFY_FACTOR = 10
 OPTIONS = {
     "cost": "torque",
     "weights": {},
@@ -213,6 +215,10 @@ class Result:
     stats: dict[str, object] = field(repr=False)
     grid_violations: list[dict[str, object]] = field(default_factory=list)
 
+    def verify(self, problem: Problem, robot: Robot, settings: Settings, factor: int = 10) -> dict[str, object]:
+        """Re-check this result at ``factor`` times the problem's samples (see :func:`verify`)."""
+        return verify(problem, settings, self, robot, factor)
+
     def timings(self) -> dict[str, float]:
         """Seconds spent in function evaluations and in IPOPT (linear solver included)."""
         s = self.stats
@@ -378,4 +384,38 @@ def optimise(
     )
 
 
-__all__ = ["OPTIONS", "SUPPORTS", "Builder", "Result", "Settings", "TorsoSpline", "optimise"]
+def verify(
+    problem: Problem, settings: Settings, result: Result, robot: Robot, factor: int = VERIFY_FACTOR
+) -> dict[str, object]:
+    """The optimised gait re-evaluated at ``factor`` times the solver's sample count: the ZMP margin,
+    torque, joint and knee limits, reach and vertical reaction between the solver's samples."""
+    n = factor * problem.samples
+    dense = analyse(problem, robot, samples=n, hips=(result.spline.hips, result.params), check=False)
+    q, tau = dense.data["q"], dense.data["tau"]
+    lim = np.array(settings.torque_limits)
+    reach = np.min(dense.data["reach"], axis=1)
+    defined = reach >= 0  # where a leg is out of reach, nothing else is defined
+    m = np.where(defined, dense.margins, -np.inf)
+    joint_excess = np.maximum(robot.lower - q, q - robot.upper)[defined]
+    knee_excess = (problem.knee_margin - q[:, [3, 9]])[defined]
+    torque_excess = (np.abs(tau) - lim)[defined]
+
+    def worst(x: np.ndarray, fn: object) -> float | None:
+        return float(fn(x)) if x.size else None  # type: ignore[operator]
+
+    return {
+        "samples": n,
+        "samples_out_of_reach": int(np.sum(~defined)),
+        "min_reach": float(np.min(reach)),
+        "min_zmp_margin": worst(m[defined], np.min),
+        "required_zmp_margin": settings.zmp_margin,
+        "samples_below_margin": int(np.sum(m < settings.zmp_margin - 1e-6)),
+        "samples_outside_polygon": int(np.sum(m < 0)),
+        "max_torque_excess": worst(torque_excess, np.max),
+        "max_joint_limit_excess": worst(joint_excess, np.max),
+        "max_knee_margin_excess": worst(knee_excess, np.max),
+        "min_vertical_reaction": worst(dense.data["fz"][defined], np.min),
+    }
+
+
+__all__ = ["OPTIONS", "SUPPORTS", "VERIFY_FACTOR", "Builder", "Result", "Settings", "TorsoSpline", "optimise", "verify"]

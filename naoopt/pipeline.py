@@ -17,10 +17,9 @@ from . import analysis, gait, models, report
 from .analysis import Analysis
 from .errors import InputError
 from .models import JOINT_NAMES
-from .optimise import Result, Settings, optimise
+from .optimise import VERIFY_FACTOR, Result, Settings, optimise, verify
 from .problem import Problem, ProblemFileError, load_problem
 
-VERIFY_FACTOR = 10
 #: What ``naoopt optimise`` adds to ``summary.json``; ``naoopt analyse`` keeps it.
 OPTIMISED_KEYS = ("optimised", "settings", "solver", "verification", "violations")
 
@@ -68,37 +67,6 @@ def run_analyse(problem_path: object, out: object) -> tuple[Analysis, Path]:
 
     report.atomic_folder(target, fill, keep=("optimised.csv",))
     return a, target
-
-
-def verify(problem: Problem, settings: Settings, result: Result, robot: models.Robot) -> dict[str, object]:
-    """The optimised gait re-evaluated at ``VERIFY_FACTOR`` times the solver's sample count."""
-    n = VERIFY_FACTOR * problem.samples
-    dense = analysis.analyse(problem, robot, samples=n, hips=(result.spline.hips, result.params), check=False)
-    q, tau = dense.data["q"], dense.data["tau"]
-    lim = np.array(settings.torque_limits)
-    reach = np.min(dense.data["reach"], axis=1)
-    defined = reach >= 0  # where a leg is out of reach, nothing else is defined
-    m = np.where(defined, dense.margins, -np.inf)
-    joint_excess = np.maximum(robot.lower - q, q - robot.upper)[defined]
-    knee_excess = (problem.knee_margin - q[:, [3, 9]])[defined]
-    torque_excess = (np.abs(tau) - lim)[defined]
-
-    def worst(x: np.ndarray, fn: object) -> float | None:
-        return float(fn(x)) if x.size else None  # type: ignore[operator]
-
-    return {
-        "samples": n,
-        "samples_out_of_reach": int(np.sum(~defined)),
-        "min_reach": float(np.min(reach)),
-        "min_zmp_margin": worst(m[defined], np.min),
-        "required_zmp_margin": settings.zmp_margin,
-        "samples_below_margin": int(np.sum(m < settings.zmp_margin - 1e-6)),
-        "samples_outside_polygon": int(np.sum(m < 0)),
-        "max_torque_excess": worst(torque_excess, np.max),
-        "max_joint_limit_excess": worst(joint_excess, np.max),
-        "max_knee_margin_excess": worst(knee_excess, np.max),
-        "min_vertical_reaction": worst(dense.data["fz"][defined], np.min),
-    }
 
 
 def violated(result: Result) -> list[dict[str, object]]:
@@ -215,3 +183,6 @@ def table(summary: dict) -> str:
         f"{v.get('samples_out_of_reach', 0)} samples out of reach"
     )
     return "\n".join(lines)
+
+
+__all__ = ["VERIFY_FACTOR", "cost", "run_analyse", "run_optimise", "table", "verify", "violated"]

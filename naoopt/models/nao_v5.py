@@ -21,7 +21,7 @@ Interpretations (also in the README):
 
 from __future__ import annotations
 
-from .robot import Frame, Inertia, Joint, Placement, Robot
+from .robot import Inertia, Joint, Placement, Robot, leg_frames
 
 SOURCE = (
     "Aldebaran NAO H25 V5: ros-naoqi/nao_robot nao_description/urdf/naoV50_generated_urdf/nao.urdf "
@@ -283,10 +283,5 @@ def nao_v5() -> Robot:
         joints.append(
             Joint(name, parent, Placement(xyz), axis, lower, upper, effort, velocity, Inertia(mass, com, inertia))
         )
-    frames = (
-        Frame("l_ankle", "LAnkleRoll"),
-        Frame("r_ankle", "RAnkleRoll"),
-        Frame("l_sole", "LAnkleRoll", Placement((0.0, 0.0, -FOOT_HEIGHT))),
-        Frame("r_sole", "RAnkleRoll", Placement((0.0, 0.0, -FOOT_HEIGHT))),
-    )
+    frames = leg_frames(FOOT_HEIGHT)
     return Robot("nao_v5", torso, tuple(joints), frames, SOURCE)

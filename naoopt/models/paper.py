@@ -28,7 +28,7 @@ Interpretations (also in the README):
 from __future__ import annotations
 
 from .nao_v5 import FOOT_HEIGHT, nao_v5
-from .robot import Frame, Inertia, Joint, Placement, Robot
+from .robot import Inertia, Joint, Placement, Robot, leg_frames
 
 SOURCE = "Hashemi & Ghaffari Jadidi, Tables 2-4 (masses in g, CoM vectors in mm); limits of NAO H25 V5"
 TIBIA = 0.10275
@@ -64,10 +64,5 @@ def paper() -> Robot:
         )
     # m3 from the right hip (joint 6): y = 50.06 mm from the right hip is 0.06 mm from the midpoint.
     torso = Inertia(1.02628, (-0.00480, 0.05006 - HIP_HALF_WIDTH, 0.12727), (0.0049, 0.0, 0.0, 0.0047, 0.0, 0.0016))
-    frames = (
-        Frame("l_ankle", "LAnkleRoll"),
-        Frame("r_ankle", "RAnkleRoll"),
-        Frame("l_sole", "LAnkleRoll", Placement((0.0, 0.0, -FOOT_HEIGHT))),
-        Frame("r_sole", "RAnkleRoll", Placement((0.0, 0.0, -FOOT_HEIGHT))),
-    )
+    frames = leg_frames(FOOT_HEIGHT)
     return Robot("paper", torso, tuple(joints), frames, SOURCE)

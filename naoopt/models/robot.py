@@ -299,6 +299,17 @@ class Robot:
         write_urdf(self, path, root)
 
 
+def leg_frames(foot_height: float) -> tuple[Frame, ...]:
+    """NAO's ankle frames (the ankle-roll joint origins) and soles ``foot_height`` (m) below them."""
+    sole = Placement((0.0, 0.0, -foot_height))
+    return (
+        Frame("l_ankle", "LAnkleRoll"),
+        Frame("r_ankle", "RAnkleRoll"),
+        Frame("l_sole", "LAnkleRoll", sole),
+        Frame("r_sole", "RAnkleRoll", sole),
+    )
+
+
 def body_link_name(body: str) -> str:
     """Link name of the body moving with joint ``body`` (``"torso"`` and sole roots unchanged).
 
