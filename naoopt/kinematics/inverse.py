@@ -76,10 +76,6 @@ def _ry(a: ca.SX) -> ca.SX:
     return ca.vertcat(ca.horzcat(c, 0, s), ca.horzcat(0, 1, 0), ca.horzcat(-s, 0, c))
 
 
-def _wrap(a: ca.SX) -> ca.SX:
-    return ca.atan2(ca.sin(a), ca.cos(a))
-
-
 def _yaw_frame(axis: np.ndarray) -> tuple[float, float]:
     """(sign, psi) with sign * axis = Rx(psi) e_z and |psi| <= pi/2."""
     sign = 1.0 if axis[2] >= 0 else -1.0
@@ -108,19 +104,19 @@ def _solve(g: LegGeometry, T: ca.SX, knee: float, roll: float, hip: float) -> tu
     v = R_f.T @ (ca.DM(g.hip) - p_a)  # hip seen from the ankle (Eq. 9)
     c4, margin = _reach(g, ca.dot(v, v))
     q4 = knee * ca.acos(c4)  # Eqs. 10-11: the knee from the distance
-    wx, wz = -lt * ca.sin(q4), lt * ca.cos(q4) + lb
+    wx, wz = -lt * knee * ca.sqrt(1 - c4**2), lt * c4 + lb  # (-lt sin q4, lt cos q4 + lb)
     roll = roll * ca.if_else(v[2] >= 0, 1, -1)  # roll = +1: the ankle roll within +-pi/2
     uz = roll * ca.sqrt(v[1] ** 2 + v[2] ** 2)
     q6 = ca.atan2(roll * v[1], roll * v[2])
-    q5 = _wrap(ca.atan2(uz, v[0]) - ca.atan2(wz, wx))
+    q5 = ca.atan2(wx * uz - wz * v[0], wx * v[0] + wz * uz)  # the turn from w to u, in (-pi, pi]
     R_h = R_f @ _rx(q6).T @ _ry(q4 + q5).T  # Eq. 12
     sign, psi = _yaw_frame(g.yaw_axis)
     Rp = _rx(ca.DM(-psi)) @ R_h  # = Rz(sign q1) Rx(q2 - psi) Ry(q3)
-    cb = hip * ca.sqrt(Rp[2, 0] ** 2 + Rp[2, 2] ** 2)
-    beta = ca.atan2(Rp[2, 1], cb)
+    cb = hip * ca.sqrt(Rp[2, 0] ** 2 + Rp[2, 2] ** 2)  # cos(q2 - psi); sin(q2 - psi) = Rp[2, 1]
     q3 = ca.atan2(-hip * Rp[2, 0], hip * Rp[2, 2])
     q1 = sign * ca.atan2(-hip * Rp[0, 1], hip * Rp[1, 1])
-    q2 = _wrap(beta + psi)
+    cp, sp_ = np.cos(psi), np.sin(psi)
+    q2 = ca.atan2(Rp[2, 1] * cp + cb * sp_, cb * cp - Rp[2, 1] * sp_)  # (q2 - psi) + psi, in (-pi, pi]
     return ca.vertcat(q1, q2, q3, q4, q5, q6), margin
 
 
@@ -181,8 +177,8 @@ def inverse_coupled(robot: Robot, leg: str) -> ca.Function:
     q4 = ca.acos(c4)
     q2 = ca.atan2(d[1], -d[2])
     rz = -ca.sqrt(d[1] ** 2 + d[2] ** 2)
-    x0, z0 = -lb * ca.sin(q4), -lt - lb * ca.cos(q4)
-    q3 = _wrap(ca.atan2(d[0], rz) - ca.atan2(x0, z0))
+    x0, z0 = -lb * ca.sqrt(1 - c4**2), -lt - lb * c4  # (-lb sin q4, -lt - lb cos q4)
+    q3 = ca.atan2(d[0] * z0 - rz * x0, rz * z0 + d[0] * x0)  # the turn from (x0, z0) to (d_x, r_z)
     M = (R1 @ _rx(q2) @ _ry(q3 + q4)).T @ R_f  # = Ry(q5) Rx(q6) Rz(residual)
     q6 = ca.atan2(-M[1, 2], ca.sqrt(M[1, 0] ** 2 + M[1, 1] ** 2))
     q5 = ca.atan2(M[0, 2], M[2, 2])
