@@ -80,6 +80,10 @@ int main(int argc, char** argv) {
 
 _CPP_MAIN = r"""
 #include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/frames.hpp>
+#include <pinocchio/algorithm/jacobian.hpp>
+#include <pinocchio/algorithm/kinematics.hpp>
+#include <pinocchio/spatial.hpp>
 #include <pinocchio/algorithm/joint-configuration.hpp>
 #include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
@@ -103,7 +107,41 @@ int main(int argc, char** argv) {
     Eigen::VectorXd& t = part == 0 ? q[k] : part == 1 ? v[k] : a[k];
     t[%(perm)s[i]] = %(sign)s[i] * x;
   }
+  std::vector<SE3> targets(n);
+  for (int k = 0; k < n; ++k) {
+    double T[16];
+    for (int i = 0; i < 16; ++i) if (std::fscanf(f, "%%lf", T + i) != 1) return 1;
+    Eigen::Matrix3d R; for (int r = 0; r < 3; ++r) for (int c = 0; c < 3; ++c) R(r, c) = T[4 * c + r];
+    targets[k] = SE3(R, Eigen::Vector3d(T[12], T[13], T[14]));
+  }
   std::fclose(f);
+  // iterative IK of the left sole on the torso-rooted model: damped least squares to 1e-10
+  Model tm;
+  std::vector<JointIndex> tjid(%(n_torso_links)d, 0);
+  std::vector<SE3> tin(%(n_torso_links)d, SE3::Identity());
+%(build_torso)s
+  FrameIndex fid = tm.addFrame(Frame("l_sole", tjid[%(sole_link)d], tin[%(sole_link)d] * %(sole_placement)s, FrameType::OP_FRAME));
+  Data td(tm);
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(12);
+  q0[2] = -0.4; q0[3] = 0.8; q0[4] = -0.4; q0[8] = -0.4; q0[9] = 0.8; q0[10] = -0.4;
+  Data::Matrix6x J(6, 12);
+  std::vector<int> iters(n);
+  double worst = 0;
+  auto dls = [&](int k) {
+    Eigen::VectorXd qq = q0;
+    for (int it = 1; it <= 100; ++it) {
+      forwardKinematics(tm, td, qq);
+      updateFramePlacement(tm, td, fid);
+      Eigen::Matrix<double, 6, 1> e = log6(td.oMf[fid].actInv(targets[k])).toVector();
+      if (e.norm() < 1e-10) { iters[k] = it; worst = std::max(worst, e.norm()); return; }
+      J.setZero();
+      computeFrameJacobian(tm, td, qq, fid, LOCAL, J);
+      Eigen::Matrix<double, 6, 6> Jl = J.leftCols<6>();
+      Eigen::Matrix<double, 6, 6> H = Jl.transpose() * Jl + 1e-12 * Eigen::Matrix<double, 6, 6>::Identity();
+      qq.head<6>() += H.ldlt().solve(Jl.transpose() * e);
+    }
+    iters[k] = 100;
+  };
   Eigen::VectorXd tau = rnea(model, data, q[0], v[0], a[0]);
   std::printf("check");
   for (int i = 0; i < 12; ++i) std::printf(" %%.17g", %(sign)s[i] * tau[%(perm)s[i]]);
@@ -119,6 +157,10 @@ int main(int argc, char** argv) {
   };
   std::printf("rnea %%.1f\n", time([&](int k) { rnea(model, data, q[k], v[k], a[k]); }));
   std::printf("crba %%.1f\n", time([&](int k) { crba(model, data, q[k], Convention::WORLD); }));
+  std::printf("dls_ik %%.1f\n", time([&](int k) { dls(k); }));
+  std::vector<int> sorted_iters = iters; std::sort(sorted_iters.begin(), sorted_iters.end());
+  std::printf("dls_iterations %%d\n", sorted_iters[n / 2]);
+  std::printf("dls_worst_error %%.3g\n", worst);
   std::printf("computeRNEADerivatives %%.1f\n", time([&](int k) { computeRNEADerivatives(model, data, q[k], v[k], a[k]); }));
   return 0;
 }
@@ -131,25 +173,27 @@ def _se3(X: np.ndarray) -> str:
     return f"SE3((Eigen::Matrix3d() << {R}).finished(), Eigen::Vector3d({p}))"
 
 
-def _pinocchio_source(robot: Robot, support: str) -> tuple[str, list[int], list[float]]:
-    """C++ that builds the re-rooted tree in Pinocchio, and Pinocchio's q index of each of our joints."""
+def _pinocchio_source(
+    robot: Robot, support: str, model: str = "model", jid: str = "jid", in_joint: str = "in_joint"
+) -> tuple[str, list[int], list[float]]:
+    """C++ that builds the (re-rooted) tree in Pinocchio, and Pinocchio's q index of each of our joints."""
     tree = robot.tree(support)
     lines, order, signs = [], [], [1.0] * 12
     for k, link in enumerate(tree.links):
         if link.parent < 0:
             continue
         par = link.parent
-        X = f"in_joint[{par}] * {_se3(link.placement)}"
+        X = f"{in_joint}[{par}] * {_se3(link.placement)}"
         b = link.inertia
         I = ", ".join(repr(float(v)) for v in b.matrix.reshape(-1))
         inertia = f"Inertia({b.mass!r}, Eigen::Vector3d({', '.join(repr(c) for c in b.com)}), (Eigen::Matrix3d() << {I}).finished())"
         if link.axis is None:
-            lines.append(f"  jid[{k}] = jid[{par}]; in_joint[{k}] = {X};")
-            lines.append(f"  model.appendBodyToJoint(jid[{k}], {inertia}, in_joint[{k}]);")
+            lines.append(f"  {jid}[{k}] = {jid}[{par}]; {in_joint}[{k}] = {X};")
+            lines.append(f"  {model}.appendBodyToJoint({jid}[{k}], {inertia}, {in_joint}[{k}]);")
         else:
             kind, sign = _joint_type(link.axis)
-            lines.append(f'  jid[{k}] = model.addJoint(jid[{par}], {kind}, {X}, "{link.joint_name}");')
-            lines.append(f"  model.appendBodyToJoint(jid[{k}], {inertia}, SE3::Identity());")
+            lines.append(f'  {jid}[{k}] = {model}.addJoint({jid}[{par}], {kind}, {X}, "{link.joint_name}");')
+            lines.append(f"  {model}.appendBodyToJoint({jid}[{k}], {inertia}, SE3::Identity());")
             order.append(link.q_index)
             signs[link.q_index] = sign
     perm = [order.index(i) for i in range(12)]  # Pinocchio's index of our joint i
@@ -244,12 +288,17 @@ def bench_codegen(robot: Robot, support: str = "r_sole", n: int = 1000) -> str:
         cc = codegen.compiler()
         subprocess.run([cc, "-O2", "bench.c", manifest["source"], "-o", "bench", "-lm"], cwd=folder, check=True)
         build, perm, signs = _pinocchio_source(robot, support)
+        torso_tree = robot.tree("torso")
         src = _CPP_MAIN % {
             "n_links": len(robot.tree(support).links),
             "build": build,
             "repeat": REPEAT,
             "perm": "std::vector<int>{" + ", ".join(map(str, perm)) + "}",
             "sign": "std::vector<double>{" + ", ".join(map(repr, signs)) + "}",
+            "n_torso_links": len(torso_tree.links),
+            "build_torso": _pinocchio_source(robot, "torso", "tm", "tjid", "tin")[0],
+            "sole_link": torso_tree.frames["l_sole"][0],
+            "sole_placement": _se3(torso_tree.frames["l_sole"][1]),
         }
         print("compiling the Pinocchio benchmark (about a minute the first time) ...", file=sys.stderr)
         t0 = time.perf_counter()
@@ -277,9 +326,11 @@ def bench_codegen(robot: Robot, support: str = "r_sole", n: int = 1000) -> str:
             f"  {label:22s}: generated C {c_out[ours]:8.1f} ns ({counts[ours]:6d} instr.) | Pinocchio {theirs} "
             f"{p_out[theirs]:8.1f} ns | ratio {ratio:5.2f} (target <= {target})"
         )
+    ik_ratio = float(np.median([p["dls_ik"] / c["ik_left"] for c, p in zip(runs_c, runs_p)]))
     lines.append(
-        f"  closed-form IK (left)  : generated C {c_out['ik_left']:8.1f} ns ({counts['ik_left']} instr.) "
-        "(target < 300 ns; see 'naoopt bench kinematics' for the iterative IK)"
+        f"  closed-form IK (left)  : generated C {c_out['ik_left']:8.1f} ns ({counts['ik_left']} instr.) | Pinocchio "
+        f"damped least squares to 1e-10 {p_out['dls_ik']:8.1f} ns (median {p_out['dls_iterations']:.0f} iterations, "
+        f"worst {p_out['dls_worst_error']:.1e}) | {ik_ratio:.0f}x (target: < 300 ns, >= 50x)"
     )
     lines.append(
         f"  whole library: generated in {t_gen:.1f} s, compiled (gcc -O2) in {t_cc:.1f} s "
