@@ -30,8 +30,9 @@ FLAGS = ("-O1",)  # gcc time grows fast with the optimisation level; -O1 is wher
 N_Y = 30  # zmp 2, q 12, tau 12, reach 2, fz 1, cost 1
 
 
-def per_sample(builder: object, step: int) -> list[ca.Function]:
-    """y, dy/dl and the Hessian of mu . y for one step's samples: (t, l10[, mu]) -> ..."""
+def per_sample(builder: object, step: int, derivatives: bool = True) -> list[ca.Function]:
+    """y, and with ``derivatives`` dy/dl and the Hessian of mu . y, for one step's samples:
+    (t, l10[, mu]) -> ..."""
     b = builder
     s = b.settings  # type: ignore[attr-defined]
     from .optimise import _local_quadratic
@@ -46,32 +47,54 @@ def per_sample(builder: object, step: int) -> list[ca.Function]:
         c = ca.sqrt(ca.dot(tau, out["qd"]) ** 2 + s.energy_smoothing**2)
     y = ca.vertcat(out["zmp"], out["q"], tau, out["reach"], out["fz"], c)
     opts = {"cse": True}
-    return [
-        ca.Function(f"nlp_y{step}", [t, loc], [y], opts),
-        ca.Function(f"nlp_jy{step}", [t, loc], [ca.jacobian(y, loc[:9])], opts),
-        ca.Function(f"nlp_hy{step}", [t, loc, mu], [ca.hessian(ca.dot(mu, y), loc[:9])[0]], opts),
-    ]
+    fns = [ca.Function(f"nlp_y{step}", [t, loc], [y], opts)]
+    if derivatives:
+        fns += [
+            ca.Function(f"nlp_jy{step}", [t, loc], [ca.jacobian(y, loc[:9])], opts),
+            ca.Function(f"nlp_hy{step}", [t, loc, mu], [ca.hessian(ca.dot(mu, y), loc[:9])[0]], opts),
+        ]
+    return fns
+
+
+def cache_key(builder: object) -> str:
+    """What the compiled derivatives depend on: the package's code, CasADi, the flags, the model,
+    the gait and the cost. A library compiled for the same key is reused without regenerating."""
+    b = builder
+    h = hashlib.sha256()
+    for path in sorted(Path(__file__).parent.rglob("*.py")):
+        h.update(path.read_bytes())
+    s = b.settings  # type: ignore[attr-defined]
+    h.update(
+        repr(
+            (
+                ca.__version__,
+                FLAGS,
+                b.robot.parameter_hash,
+                b.problem.gait,  # type: ignore[attr-defined]
+                s.cost,
+                s.weights,
+                s.energy_smoothing,
+            )
+        ).encode()
+    )
+    return h.hexdigest()[:24]
 
 
 def library(builder: object) -> dict[str, ca.Function]:
-    """The per-sample functions: the derivatives generated, compiled (cached) and loaded."""
-    fns = per_sample(builder, 0) + per_sample(builder, 1)
-    with tempfile.TemporaryDirectory() as tmp:
-        cg = ca.CodeGenerator("naoopt_nlp.c", {"with_header": False})
-        for f in fns:
-            cg.add(f)
-        cg.generate(tmp + "/")
-        text = (Path(tmp) / "naoopt_nlp.c").read_text()
-        source = codegen.cache_dir() / f"nlp-{hashlib.sha256(text.encode()).hexdigest()[:20]}.c"
-        if not source.exists():
-            tmp_src = source.with_suffix(".c.tmp")
-            tmp_src.write_text(text)
-            tmp_src.replace(source)
-    lib = codegen.compiled(source, FLAGS)
-    out = {f.name(): ca.external(f.name(), str(lib)) for f in fns}
-    # f and g keep the symbolic y (cheap, and differentiable for CasADi's own final multiplier
-    # computation); IPOPT's derivatives use the compiled ones.
-    out.update({f.name(): f for f in fns if f.name().startswith("nlp_y")})
+    """The per-sample functions: y symbolic (for f and g, and CasADi's final multiplier
+    computation), its derivatives generated as C, compiled once per :func:`cache_key` and loaded."""
+    lib = codegen.cache_dir() / f"nlp-{cache_key(builder)}.so"
+    if not lib.exists():
+        fns = per_sample(builder, 0) + per_sample(builder, 1)
+        with tempfile.TemporaryDirectory() as tmp:
+            cg = ca.CodeGenerator("naoopt_nlp.c", {"with_header": False})
+            for f in fns:
+                if not f.name().startswith("nlp_y"):
+                    cg.add(f)
+            cg.generate(tmp + "/")
+            codegen.compile_shared(Path(tmp) / "naoopt_nlp.c", lib, FLAGS)
+    out = {name: ca.external(name, str(lib)) for step in (0, 1) for name in (f"nlp_jy{step}", f"nlp_hy{step}")}
+    out.update({f.name(): f for step in (0, 1) for f in per_sample(builder, step, derivatives=False)})
     return out
 
 
