@@ -26,7 +26,7 @@ import numpy as np
 from . import models
 from .analysis import SUPPORTS, analyse, motion_function, support_polygon
 from .errors import InputError
-from .gait import GaitParameters
+from .gait import GaitParameters, world_trajectories
 from .models import JOINT_NAMES, Robot
 from .problem import Problem
 
@@ -240,6 +240,7 @@ class Builder:
         g, n = problem.gait, problem.samples
         self.t = np.arange(n) * g.cycle_time / n
         self.dt = g.cycle_time / n
+        self._polygon_cache: dict[int, tuple[list[np.ndarray], list[np.ndarray]]] = {}
 
     def build(self) -> tuple[dict[str, ca.MX], np.ndarray, np.ndarray, list[tuple[str, float]]]:
         """(nlp, lbg, ubg, labels): the label of each constraint row is (kind, time)."""
@@ -252,7 +253,7 @@ class Builder:
             lower[k] = max(lower[k], self.problem.knee_margin)
         lim = np.array(s.torque_limits)
         for step in (0, 1):
-            ts = self.t[(self.t >= g.step_time - 1e-12) == bool(step)]
+            ts = self.step_times(step)
             # Per sample, the torso enters as its position, velocity and acceleration (linear in p):
             # a local quadratic in time, so the mapped function has 9 inputs to differentiate, not all of p.
             f = motion_function(r, g, step, _local_quadratic, 10)
@@ -268,7 +269,7 @@ class Builder:
                 power = ca.sum1(tau * qd)
                 J += self.dt * ca.sum2(ca.sqrt(power**2 + s.energy_smoothing**2))
             zmp, fz, q, reach = out["zmp"], out["fz"], out["q"], out["reach"]
-            A_all, b_all = self._polygons(ts, out)
+            A_all, b_all = self.polygons(step)
             for i, ti in enumerate(ts):
                 A, b = A_all[i], b_all[i]
                 rows.append(ca.mtimes(ca.DM(A), zmp[:, i]) - ca.DM(b))
@@ -285,25 +286,27 @@ class Builder:
         nlp = {"x": p, "f": J, "g": ca.vertcat(*rows)}
         return nlp, np.array(lbg), np.array(ubg), labels
 
-    def _polygons(self, ts: np.ndarray, out: dict[str, ca.MX]) -> tuple[list[np.ndarray], list[np.ndarray]]:
-        """Edge normals and offsets (A zmp <= b) of the support polygon at each sample (the feet are
-        fixed, so these are numbers)."""
-        f = motion_function(self.robot, self.problem.gait)
-        A_all, b_all = [], []
-        for ti in ts:
-            o = dict(zip(f.name_out(), f(ti)))
-            poly = support_polygon(
-                self.problem.support_polygon,
-                int(o["stance"]),
-                bool(o["double"]),
-                np.array(o["l_sole"]).ravel(),
-                np.array(o["r_sole"]).ravel(),
-            )
-            edges = np.roll(poly, -1, axis=0) - poly
-            normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1) / np.linalg.norm(edges, axis=1)[:, None]
-            A_all.append(normals)
-            b_all.append(np.sum(normals * poly, axis=1))
-        return A_all, b_all
+    def polygons(self, step: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
+        """Edge normals and offsets (A zmp <= b) of the support polygon at each sample of ``step``
+        (the feet are fixed, so these are numbers; computed once per step)."""
+        if step not in self._polygon_cache:
+            t = ca.SX.sym("t")
+            w = world_trajectories(self.problem.gait, t, step)
+            feet = ca.Function("feet", [t], [w["l_sole"], w["r_sole"], w["double"]])
+            A_all, b_all = [], []
+            for ti in self.step_times(step):
+                l_sole, r_sole, double = (np.array(v).ravel() for v in feet(ti))
+                poly = support_polygon(self.problem.support_polygon, step, bool(double[0]), l_sole, r_sole)
+                edges = np.roll(poly, -1, axis=0) - poly
+                normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1) / np.linalg.norm(edges, axis=1)[:, None]
+                A_all.append(normals)
+                b_all.append(np.sum(normals * poly, axis=1))
+            self._polygon_cache[step] = (A_all, b_all)
+        return self._polygon_cache[step]
+
+    def step_times(self, step: int) -> np.ndarray:
+        """The sample times (s) of ``step`` (0: right stance, 1: left stance)."""
+        return self.t[(self.t >= self.problem.gait.step_time - 1e-12) == bool(step)]
 
 
 def optimise(

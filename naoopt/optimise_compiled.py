@@ -102,13 +102,12 @@ def build(builder: object, lbg_len: int) -> tuple[dict[str, ca.MX], dict[str, ca
     """The NLP (x, f, g) and IPOPT's ``grad_f``, ``jac_g`` and ``hess_lag`` functions."""
     b = builder
     fns = library(b)
-    g_ = b.problem.gait  # type: ignore[attr-defined]
     x, lam_f, lam_g = ca.MX.sym("x", b.spline.n_params), ca.MX.sym("lam_f"), ca.MX.sym("lam_g", lbg_len)  # type: ignore[attr-defined]
     p = ca.MX.sym("p", 0)
     f_terms, g_rows, grad_terms, jac_blocks, hess_terms = [], [], [], [], []
     row = 0
     for step in (0, 1):
-        ts = b.t[(b.t >= g_.step_time - 1e-12) == bool(step)]  # type: ignore[attr-defined]
+        ts = b.step_times(step)  # type: ignore[attr-defined]
         n = len(ts)
         B, c = b.spline.basis(ts)  # type: ignore[attr-defined]
         Bd = ca.DM(B)
@@ -116,7 +115,7 @@ def build(builder: object, lbg_len: int) -> tuple[dict[str, ca.MX], dict[str, ca
         T = ca.DM(ts[None, :])
         y = fns[f"nlp_y{step}"].map(n)(T, L)
         Jy = fns[f"nlp_jy{step}"].map(n)(T, L)  # 30 x 9 n
-        A_all, b_all = b._polygons(ts, None)  # type: ignore[attr-defined]
+        A_all, b_all = b.polygons(step)  # type: ignore[attr-defined]
         S_blocks, offsets = [], []
         for i in range(n):
             A = A_all[i]
