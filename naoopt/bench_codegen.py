@@ -1,7 +1,10 @@
-"""``naoopt bench codegen``: the generated C against Pinocchio's C++, both called in loops from C.
+"""``naoopt bench codegen``: the generated C against Pinocchio's C++, both called in loops.
 
-Both programs read the same random states from one file and time each function over all of
-them, repeated; the medians (ns per call) and their ratios are printed. Pinocchio's model is
+One program, linked from the generated library, a small C file of loops over it (built by the
+C compiler) and a C++ file calling Pinocchio, reads random states from one file and times each
+function over all of them, a loop of ours then a loop of Pinocchio's, many times over; the
+medians (ns per call) and the median of the loop-by-loop ratios are printed (alternating at
+the millisecond scale keeps the ratios steady on a shared, noisy machine). Pinocchio's model is
 built in C++ with ``addJoint``/``appendBodyToJoint`` from the same re-rooted tree the generated
 code comes from (the pip wheel has no URDF headers), with Pinocchio's fastest choices: RX, RY,
 RZ joints where an axis allows (its URDF parser's choice) and ``crba`` in ``Convention::WORLD``
@@ -13,6 +16,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import subprocess
 import sys
 import sysconfig
@@ -23,58 +27,54 @@ from pathlib import Path
 import numpy as np
 
 from . import codegen
-from .errors import CompilerError
+from .errors import CompilerError, InputError
 from .models import Robot
 
-REPEAT = 15
-ROUNDS = 5
+#: Loops of each side (each over all the states), alternately.
+LOOPS = 75
 
-_C_MAIN = r"""
-#include <stdio.h>
+_C_LOOPS = r"""
+/* The generated functions called in loops from C (compiled by the C compiler, linked into the
+   C++ program below, which interleaves these loops with Pinocchio's). */
 #include <stdlib.h>
 #include <time.h>
 #include "%(base)s.h"
 typedef int (*fn_t)(const casadi_real**, casadi_real**, casadi_int*, casadi_real*, int);
 typedef int (*work_t)(casadi_int*, casadi_int*, casadi_int*, casadi_int*);
 static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }
-static int cmp(const void* a, const void* b) { double d = *(const double*)a - *(const double*)b; return (d > 0) - (d < 0); }
-static double bench(fn_t f, work_t wk, int n_in, const double* in, int stride, int n, double* out, int n_out) {
+static double out[8 * 432 + 8];
+static double loop(fn_t f, work_t wk, int n_in, const double* in, int stride, int n, int n_out) {
   casadi_int a, r, iw_n, w_n; wk(&a, &r, &iw_n, &w_n);
   casadi_int* iw = malloc(sizeof(casadi_int) * (iw_n + 1)); double* w = malloc(sizeof(double) * (w_n + 1));
-  double times[%(repeat)d]; const double* arg[4]; double* res[2];
-  for (int rep = 0; rep < %(repeat)d; ++rep) {
-    double t0 = now();
-    for (int k = 0; k < n; ++k) {
-      for (int i = 0; i < n_in; ++i) arg[i] = in + k * stride + 12 * i;
-      res[0] = out + (k %% 8) * n_out; res[1] = out + (k %% 8) * n_out + n_out - 1;
-      f(arg, res, iw, w, 0);
-    }
-    times[rep] = (now() - t0) / n * 1e9;
+  const double* arg[4]; double* res[2];
+  double t0 = now();
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < n_in; ++i) arg[i] = in + k * stride + 12 * i;
+    res[0] = out + (k %% 8) * n_out; res[1] = out + (k %% 8) * n_out + n_out - 1;
+    f(arg, res, iw, w, 0);
   }
-  qsort(times, %(repeat)d, sizeof(double), cmp); free(iw); free(w);
-  return times[%(repeat)d / 2];
+  double ns = (now() - t0) / n * 1e9;
+  free(iw); free(w);
+  return ns;
 }
-int main(int argc, char** argv) {
-  int n; FILE* f = fopen(argv[1], "r"); if (fscanf(f, "%%d", &n) != 1) return 1;
-  double* x = malloc(sizeof(double) * n * 36); double* T = malloc(sizeof(double) * n * 16);
-  for (int i = 0; i < n * 36; ++i) if (fscanf(f, "%%lf", x + i) != 1) return 1;
-  for (int i = 0; i < n * 16; ++i) if (fscanf(f, "%%lf", T + i) != 1) return 1;
-  fclose(f);
-  static double out[8 * 12 * 36 + 8];
-  double tau0[12];
-  const double* a0[3] = {x, x + 12, x + 24}; double* r0[1] = {tau0};
-  casadi_int sa, sr, si, sw; %(p)sinverse_dynamics_work(&sa, &sr, &si, &sw);
-  casadi_int* iw = malloc(sizeof(casadi_int) * (si + 1)); double* w = malloc(sizeof(double) * (sw + 1));
-  %(p)sinverse_dynamics(a0, r0, iw, w, 0);
-  printf("check");
-  for (int i = 0; i < 12; ++i) printf(" %%.17g", tau0[i]);
-  printf("\n");
-  printf("inverse_dynamics %%.1f\n", bench(%(p)sinverse_dynamics, %(p)sinverse_dynamics_work, 3, x, 36, n, out, 12));
-  printf("mass_matrix %%.1f\n", bench(%(p)smass_matrix, %(p)smass_matrix_work, 1, x, 36, n, out, 144));
-  printf("inverse_dynamics_derivatives %%.1f\n",
-         bench(%(p)sinverse_dynamics_derivatives, %(p)sinverse_dynamics_derivatives_work, 3, x, 36, n, out, 432));
-  printf("ik_left %%.1f\n", bench(%(p)sik_left, %(p)sik_left_work, 1, T, 16, n, out, 7));
-  return 0;
+/* ns per call over one loop through the n states (x: n x 36 [q qd qdd], T: n 4x4 targets) */
+double naoopt_bench_c(int which, const double* x, const double* T, int n) {
+  switch (which) {
+    case 0: return loop(%(p)sinverse_dynamics, %(p)sinverse_dynamics_work, 3, x, 36, n, 12);
+    case 1: return loop(%(p)smass_matrix, %(p)smass_matrix_work, 1, x, 36, n, 144);
+    case 2: return loop(%(p)sinverse_dynamics_derivatives, %(p)sinverse_dynamics_derivatives_work, 3, x, 36, n, 432);
+    default: return loop(%(p)sik_left, %(p)sik_left_work, 1, T, 16, n, 7);
+  }
+}
+/* tau (12) and dtau (12 x 36, column-major) at the state x */
+void naoopt_bench_check(const double* x, double* tau, double* dtau) {
+  const double* arg[3] = {x, x + 12, x + 24}; double* res[1];
+  casadi_int a, r, iw_n, w_n;
+  %(p)sinverse_dynamics_derivatives_work(&a, &r, &iw_n, &w_n);
+  casadi_int* iw = malloc(sizeof(casadi_int) * (iw_n + 64)); double* w = malloc(sizeof(double) * (w_n + 4096));
+  res[0] = tau; %(p)sinverse_dynamics(arg, res, iw, w, 0);
+  res[0] = dtau; %(p)sinverse_dynamics_derivatives(arg, res, iw, w, 0);
+  free(iw); free(w);
 }
 """
 
@@ -91,8 +91,11 @@ _CPP_MAIN = r"""
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <vector>
 using namespace pinocchio;
+extern "C" double naoopt_bench_c(int which, const double* x, const double* T, int n);
+extern "C" void naoopt_bench_check(const double* x, double* tau, double* dtau);
 static double median(std::vector<double> v) { std::sort(v.begin(), v.end()); return v[v.size() / 2]; }
 int main(int argc, char** argv) {
   Model model;
@@ -101,18 +104,19 @@ int main(int argc, char** argv) {
 %(build)s
   Data data(model);
   int n; FILE* f = std::fopen(argv[1], "r"); if (std::fscanf(f, "%%d", &n) != 1) return 1;
+  int loops = std::atoi(argv[2]);
+  std::vector<double> x(36 * n), T(16 * n);
   std::vector<Eigen::VectorXd> q(n, Eigen::VectorXd(12)), v(n, Eigen::VectorXd(12)), a(n, Eigen::VectorXd(12));
   for (int k = 0; k < n; ++k) for (int part = 0; part < 3; ++part) for (int i = 0; i < 12; ++i) {
-    double x; if (std::fscanf(f, "%%lf", &x) != 1) return 1;
+    if (std::fscanf(f, "%%lf", &x[36 * k + 12 * part + i]) != 1) return 1;
     Eigen::VectorXd& t = part == 0 ? q[k] : part == 1 ? v[k] : a[k];
-    t[%(perm)s[i]] = %(sign)s[i] * x;
+    t[%(perm)s[i]] = %(sign)s[i] * x[36 * k + 12 * part + i];
   }
   std::vector<SE3> targets(n);
   for (int k = 0; k < n; ++k) {
-    double T[16];
-    for (int i = 0; i < 16; ++i) if (std::fscanf(f, "%%lf", T + i) != 1) return 1;
-    Eigen::Matrix3d R; for (int r = 0; r < 3; ++r) for (int c = 0; c < 3; ++c) R(r, c) = T[4 * c + r];
-    targets[k] = SE3(R, Eigen::Vector3d(T[12], T[13], T[14]));
+    for (int i = 0; i < 16; ++i) if (std::fscanf(f, "%%lf", &T[16 * k + i]) != 1) return 1;
+    Eigen::Matrix3d R; for (int r = 0; r < 3; ++r) for (int c = 0; c < 3; ++c) R(r, c) = T[16 * k + 4 * c + r];
+    targets[k] = SE3(R, Eigen::Vector3d(T[16 * k + 12], T[16 * k + 13], T[16 * k + 14]));
   }
   std::fclose(f);
   // iterative IK of the left sole on the torso-rooted model: damped least squares to 1e-10
@@ -142,26 +146,46 @@ int main(int argc, char** argv) {
     }
     iters[k] = 100;
   };
+  // results at the first state, both sides, in our joint order and signs (dtau column-major)
+  double tau_c[12], dtau_c[432];
+  naoopt_bench_check(x.data(), tau_c, dtau_c);
   Eigen::VectorXd tau = rnea(model, data, q[0], v[0], a[0]);
-  std::printf("check");
-  for (int i = 0; i < 12; ++i) std::printf(" %%.17g", %(sign)s[i] * tau[%(perm)s[i]]);
+  std::printf("check_tau");
+  for (int i = 0; i < 12; ++i) std::printf(" %%.17g %%.17g", tau_c[i], %(sign)s[i] * tau[%(perm)s[i]]);
   std::printf("\n");
-  auto time = [&](auto fn) {
-    std::vector<double> t;
-    for (int rep = 0; rep < %(repeat)d; ++rep) {
-      auto t0 = std::chrono::steady_clock::now();
-      for (int k = 0; k < n; ++k) fn(k);
-      t.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / n);
-    }
-    return median(t);
+  computeRNEADerivatives(model, data, q[0], v[0], a[0]);
+  data.M.triangularView<Eigen::StrictlyLower>() = data.M.transpose().triangularView<Eigen::StrictlyLower>();
+  std::printf("check_dtau");
+  for (int b = 0; b < 3; ++b) {
+    const Eigen::MatrixXd D = b == 0 ? Eigen::MatrixXd(data.dtau_dq) : b == 1 ? Eigen::MatrixXd(data.dtau_dv) : data.M;
+    for (int j = 0; j < 12; ++j) for (int i = 0; i < 12; ++i)
+      std::printf(" %%.17g %%.17g", dtau_c[144 * b + 12 * j + i], %(sign)s[i] * %(sign)s[j] * D(%(perm)s[i], %(perm)s[j]));
+  }
+  std::printf("\n");
+  auto time = [&](const std::function<void(int)>& fn) {
+    auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < n; ++k) fn(k);
+    return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / n;
   };
-  std::printf("rnea %%.1f\n", time([&](int k) { rnea(model, data, q[k], v[k], a[k]); }));
-  std::printf("crba %%.1f\n", time([&](int k) { crba(model, data, q[k], Convention::WORLD); }));
-  std::printf("dls_ik %%.1f\n", time([&](int k) { dls(k); }));
+  struct Pair { const char* name; int which; std::function<void(int)> theirs; };
+  std::vector<Pair> pairs = {
+    {"inverse_dynamics", 0, [&](int k) { rnea(model, data, q[k], v[k], a[k]); }},
+    {"mass_matrix", 1, [&](int k) { crba(model, data, q[k], Convention::WORLD); }},
+    {"inverse_dynamics_derivatives", 2, [&](int k) { computeRNEADerivatives(model, data, q[k], v[k], a[k]); }},
+    {"ik_left", 3, [&](int k) { dls(k); }},
+  };
+  for (const Pair& p : pairs) {  // one loop of ours, one of theirs, alternately: both meet the same load
+    std::vector<double> ours, theirs, ratio;
+    for (int rep = 0; rep < loops; ++rep) {
+      ours.push_back(naoopt_bench_c(p.which, x.data(), T.data(), n));
+      theirs.push_back(time(p.theirs));
+      ratio.push_back(ours.back() / theirs.back());
+    }
+    std::printf("%%s %%.1f %%.1f %%.4f\n", p.name, median(ours), median(theirs), median(ratio));
+  }
   std::vector<int> sorted_iters = iters; std::sort(sorted_iters.begin(), sorted_iters.end());
   std::printf("dls_iterations %%d\n", sorted_iters[n / 2]);
   std::printf("dls_worst_error %%.3g\n", worst);
-  std::printf("computeRNEADerivatives %%.1f\n", time([&](int k) { computeRNEADerivatives(model, data, q[k], v[k], a[k]); }));
   return 0;
 }
 """
@@ -212,16 +236,11 @@ def _joint_type(axis: np.ndarray) -> tuple[str, float]:
     return f"JointModelRevoluteUnaligned(Eigen::Vector3d({', '.join(repr(float(v)) for v in axis)}))", 1.0
 
 
-def _compile_pinocchio(source: str) -> Path:
+def _pinocchio_flags() -> tuple[list[str], list[str]]:
+    """Compile and link flags for the pip-installed Pinocchio (its cmeel prefix) and Eigen."""
     site = Path(sysconfig.get_paths()["purelib"])
     prefix = site / "cmeel.prefix"
-    exe = codegen.cache_dir() / f"bench_pinocchio-{hashlib.sha256(source.encode()).hexdigest()[:16]}"
-    if exe.exists():
-        return exe
-    src = exe.with_suffix(".cpp")
-    src.write_text(source)
-    cmd = [
-        "g++",
+    cflags = [
         "-O2",
         "-std=c++17",
         "-DNDEBUG",
@@ -231,40 +250,64 @@ def _compile_pinocchio(source: str) -> Path:
         "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
         f"-I{prefix / 'include'}",
         f"-I{site / 'casadi' / 'include' / 'eigen3'}",
-        str(src),
-        "-o",
-        str(exe) + ".tmp",
-        f"-L{prefix / 'lib'}",
-        "-lpinocchio_default",
-        f"-Wl,-rpath,{prefix / 'lib'}",
     ]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
+    return cflags, [f"-L{prefix / 'lib'}", "-lpinocchio_default", f"-Wl,-rpath,{prefix / 'lib'}"]
+
+
+def _run(cmd: list[str], what: str, cwd: Path | None = None) -> None:
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
     if proc.returncode != 0:
-        raise CompilerError(f"compiling the Pinocchio benchmark failed: {proc.stderr.strip()[:3000]}")
-    Path(str(exe) + ".tmp").replace(exe)
-    return exe
+        raise CompilerError(f"{what} failed: {proc.stderr.strip()[:3000]}")
 
 
-def _parse(out: str) -> dict[str, np.ndarray | float]:
-    res: dict[str, np.ndarray | float] = {}
+def _compile_pinocchio(source: str) -> Path:
+    """The Pinocchio side compiled to an object file, cached by its source (a minute of g++)."""
+    obj = codegen.cache_dir() / f"bench_pinocchio-{hashlib.sha256(source.encode()).hexdigest()[:16]}.o"
+    if obj.exists():
+        return obj
+    src = obj.with_suffix(".cpp")
+    src.write_text(source)
+    tmp = obj.with_name(f".{obj.name}.{os.getpid()}.tmp")
+    _run(["g++", *_pinocchio_flags()[0], "-c", str(src), "-o", str(tmp)], "compiling the Pinocchio benchmark")
+    os.replace(tmp, obj)
+    return obj
+
+
+def _pin() -> None:
+    """Run the benchmark on one fixed CPU, so that it does not migrate between cores mid-loop."""
+    if hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {max(os.sched_getaffinity(0))})
+
+
+def _parse(out: str) -> dict[str, np.ndarray | tuple[float, ...]]:
+    res: dict[str, np.ndarray | tuple[float, ...]] = {}
     for line in out.splitlines():
         key, *vals = line.split()
-        res[key] = np.array([float(v) for v in vals]) if key == "check" else float(vals[0])
+        values = [float(v) for v in vals]
+        res[key] = np.array(values).reshape(-1, 2) if key.startswith("check") else tuple(values)
     return res
 
 
-def bench_codegen(robot: Robot, support: str = "r_sole", n: int = 1000) -> str:
-    """Generated C against Pinocchio C++ on the same model, support and random states."""
+def bench_codegen(robot: Robot, support: str = "r_sole", n: int = 1000, loops: int = LOOPS) -> str:
+    """Generated C against Pinocchio C++ on the same model, support and random states.
+
+    One program times both: a loop of the generated function over the ``n`` states (C code,
+    built by the C compiler), then a loop of Pinocchio's algorithm over the same states, and
+    so on ``loops`` times; it reports the medians and the median of the loop-by-loop ratios.
+    """
     from . import kinematics
 
+    for value, name in ((n, "n"), (loops, "loops")):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise InputError(name, "an integer >= 1", repr(value))
     rng = np.random.default_rng(0)
     X = rng.uniform(-1.0, 1.0, (n, 36))
     qs = rng.uniform(robot.lower, robot.upper, (n, 12))
     qs[:, 3] = rng.uniform(0.05, robot.upper[3], n)
     Ts = np.array(kinematics.forward(robot, "l_sole").map(n)(qs.T)).reshape(4, n, 4).transpose(1, 2, 0)
     lines = [
-        f"codegen benchmark: model {robot.name}, support {support}, {n} random states; medians of {REPEAT} "
-        f"loops in each of {ROUNDS} alternating runs of the two programs; ratios: median of the per-run ratios"
+        f"codegen benchmark: model {robot.name}, support {support}, {n} random states; one program, {loops} loops "
+        "of each side alternately; medians, and the median of the loop-by-loop ratios"
     ]
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
@@ -284,15 +327,15 @@ def bench_codegen(robot: Robot, support: str = "r_sole", n: int = 1000) -> str:
         t0 = time.perf_counter()
         codegen.compile_shared(folder / manifest["source"], folder / manifest["library"])
         t_cc = time.perf_counter() - t0
-        (folder / "bench.c").write_text(_C_MAIN % {"base": base, "p": base + "_", "repeat": REPEAT})
+        (folder / "loops.c").write_text(_C_LOOPS % {"base": base, "p": base + "_"})
         cc = codegen.compiler()
-        subprocess.run([cc, "-O2", "bench.c", manifest["source"], "-o", "bench", "-lm"], cwd=folder, check=True)
+        for name in ("loops.c", manifest["source"]):
+            _run([cc, *codegen.DEFAULT_FLAGS, "-c", name, "-o", name[:-2] + ".o"], f"compiling {name}", folder)
         build, perm, signs = _pinocchio_source(robot, support)
         torso_tree = robot.tree("torso")
         src = _CPP_MAIN % {
             "n_links": len(robot.tree(support).links),
             "build": build,
-            "repeat": REPEAT,
             "perm": "std::vector<int>{" + ", ".join(map(str, perm)) + "}",
             "sign": "std::vector<double>{" + ", ".join(map(repr, signs)) + "}",
             "n_torso_links": len(torso_tree.links),
@@ -302,35 +345,45 @@ def bench_codegen(robot: Robot, support: str = "r_sole", n: int = 1000) -> str:
         }
         print("compiling the Pinocchio benchmark (about a minute the first time) ...", file=sys.stderr)
         t0 = time.perf_counter()
-        exe = _compile_pinocchio(src)
+        obj = _compile_pinocchio(src)
         t_pin = time.perf_counter() - t0
-        runs_c, runs_p = [], []
-        for _ in range(ROUNDS):  # alternate the two programs, so that load hits both alike
-            for cmd, runs in (([str(folder / "bench"), str(states)], runs_c), ([str(exe), str(states)], runs_p)):
-                runs.append(_parse(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout))
-    c_out = {k: (runs_c[0][k] if k == "check" else float(np.median([r[k] for r in runs_c]))) for k in runs_c[0]}
-    p_out = {k: (runs_p[0][k] if k == "check" else float(np.median([r[k] for r in runs_p]))) for k in runs_p[0]}
-    diff = float(np.max(np.abs(c_out["check"] - p_out["check"])))
-    if diff > 1e-9 * max(1.0, float(np.max(np.abs(p_out["check"])))):
-        raise CompilerError(f"the generated inverse dynamics and Pinocchio's rnea disagree by {diff:.3g}")
+        exe = folder / "bench"
+        objs = [str(obj), "loops.o", base + ".o"]
+        _run(["g++", *objs, "-o", str(exe), *_pinocchio_flags()[1], "-lm"], "linking the benchmark", folder)
+        proc = subprocess.run([str(exe), str(states), str(loops)], capture_output=True, text=True, preexec_fn=_pin)
+        if proc.returncode != 0:
+            raise CompilerError(f"the benchmark program failed: {proc.stderr.strip()[:2000]}")
+        out = _parse(proc.stdout)
+    diffs = {}
+    for key, what in (
+        ("check_tau", "inverse dynamics and Pinocchio's rnea"),
+        ("check_dtau", "derivatives and Pinocchio's computeRNEADerivatives"),
+    ):
+        ours, theirs = out[key][:, 0], out[key][:, 1]
+        diffs[key] = float(np.max(np.abs(ours - theirs)))
+        if diffs[key] > 1e-9 * max(1.0, float(np.max(np.abs(theirs)))):
+            raise CompilerError(f"the generated {what} disagree by {diffs[key]:.3g}")
     counts = {k: v["instructions"] for k, v in manifest["functions"].items()}
+    lines.append(
+        f"  generated vs Pinocchio at the first state: inverse dynamics {diffs['check_tau']:.1e}, derivatives "
+        f"{diffs['check_dtau']:.1e} (checked)"
+    )
     rows = [
         ("inverse dynamics", "inverse_dynamics", "rnea", 0.25),
         ("mass matrix", "mass_matrix", "crba", 0.5),  # WORLD convention: Pinocchio's faster variant
         ("d tau / d(q, qd, qdd)", "inverse_dynamics_derivatives", "computeRNEADerivatives", 1.0),
     ]
-    lines.append(f"  generated vs Pinocchio inverse dynamics at the first state: {diff:.1e} (checked)")
     for label, ours, theirs, target in rows:
-        ratio = float(np.median([c[ours] / p[theirs] for c, p in zip(runs_c, runs_p)]))
+        t_ours, t_theirs, ratio = out[ours]
         lines.append(
-            f"  {label:22s}: generated C {c_out[ours]:8.1f} ns ({counts[ours]:6d} instr.) | Pinocchio {theirs} "
-            f"{p_out[theirs]:8.1f} ns | ratio {ratio:5.2f} (target <= {target})"
+            f"  {label:22s}: generated C {t_ours:8.1f} ns ({counts[ours]:6d} instr.) | Pinocchio {theirs} "
+            f"{t_theirs:8.1f} ns | ratio {ratio:5.2f} (target <= {target})"
         )
-    ik_ratio = float(np.median([p["dls_ik"] / c["ik_left"] for c, p in zip(runs_c, runs_p)]))
+    t_ik, t_dls, ik_ratio = out["ik_left"]
     lines.append(
-        f"  closed-form IK (left)  : generated C {c_out['ik_left']:8.1f} ns ({counts['ik_left']} instr.) | Pinocchio "
-        f"damped least squares to 1e-10 {p_out['dls_ik']:8.1f} ns (median {p_out['dls_iterations']:.0f} iterations, "
-        f"worst {p_out['dls_worst_error']:.1e}) | {ik_ratio:.0f}x (target: < 300 ns, >= 50x)"
+        f"  closed-form IK (left)  : generated C {t_ik:8.1f} ns ({counts['ik_left']} instr.) | Pinocchio "
+        f"damped least squares to 1e-10 {t_dls:8.1f} ns (median {out['dls_iterations'][0]:.0f} iterations, "
+        f"worst {out['dls_worst_error'][0]:.1e}) | {1 / ik_ratio:.0f}x (target: < 300 ns, >= 50x)"
     )
     lines.append(
         f"  whole library: generated in {t_gen:.1f} s, compiled (gcc -O2) in {t_cc:.1f} s "

@@ -273,17 +273,25 @@ def test_evaluate_checks_inputs() -> None:
         naoopt.evaluate(f, q=z, qd=z, qdd=z, tau=z)
 
 
-@pytest.mark.parametrize("support", ["r_sole", None])
-def test_inverse_derivatives_against_pinocchio(support: str | None) -> None:
-    """d tau / d(q, qd, qdd) against Pinocchio's computeRNEADerivatives (an analytical algorithm)."""
-    robot = models.nao_v5()
-    model, idx = pinocchio_model("nao_v5", support)
+@pytest.mark.parametrize("method", ["analytic", "ad"])
+@pytest.mark.parametrize("name", MODELS)
+@pytest.mark.parametrize("support", SUPPORTS)
+def test_inverse_derivatives_against_pinocchio(name: str, support: str | None, method: str) -> None:
+    """d tau / d(q, qd, qdd) against Pinocchio's computeRNEADerivatives (its own implementation of
+    the analytical algorithm), for our world-frame recursion and for AD of the Newton-Euler one."""
+    robot = MODELS[name]()
+    model, idx = pinocchio_model(name, support)
     data = model.createData()
-    f = D.inverse_derivatives(robot, support)
+    f = D.inverse_derivatives(robot, support, method=method)
     for q, qd, qdd in states(13, 20):
         pin.computeRNEADerivatives(model, data, q[idx], qd[idx], qdd[idx])
         M = np.triu(data.M) + np.triu(data.M, 1).T
         ref = np.hstack([data.dtau_dq, data.dtau_dv, M])
         d = np.array(f(q, qd, qdd))
         ours = np.hstack([d[np.ix_(idx, [b * 12 + i for i in idx])] for b in range(3)])
-        assert rel(ours, ref) < 1e-9
+        assert rel(ours, ref) < 1e-12
+
+
+def test_inverse_derivatives_method_is_checked() -> None:
+    with pytest.raises(naoopt.NaooptError, match="^method"):
+        D.inverse_derivatives(models.paper(), "r_sole", method="finite")

@@ -469,3 +469,22 @@ def test_forward_unknown_root(robot):
     with pytest.raises(naoopt.UnknownNameError) as exc:
         K.forward(robot, "l_sole", root="l_ankle")
     assert exc.value.argument == "root"
+
+
+def test_ik_with_the_hip_on_the_ankle_x_axis(robot, leg):
+    """The ankle roll is undefined (atan2(0, 0)) when the hip lies on the ankle frame's x axis; the
+    closed form takes it as 0 (pi on the other roll branch) and, where reachable, still solves the
+    pose exactly, on every branch."""
+    g = K.leg_geometry(robot, leg)
+    fk = K.forward(robot, "l_sole" if leg == "left" else "r_sole")
+    A = np.eye(4)
+    A[:3, 3] = g.hip - np.array([0.15, 0.0, 0.0])  # 0.15 m straight ahead of the ankle, feet level
+    Ts = (A @ g.ankle_to_sole)[None]
+    out = known.ik_many(K.inverse(robot, leg, branches=True), Ts)
+    assert out["reach"][0] > 0
+    q6 = out["q_all"][0, 5]  # the ankle roll on each branch
+    roll = np.array([r for _, r, _ in K.BRANCHES])
+    np.testing.assert_array_equal(q6, np.where(roll > 0, 0.0, np.pi))
+    for b in range(8):
+        pos, rot = _pose_errors(fk, out["q_all"][:, :, b], leg, Ts)
+        assert pos.max() < IK_TOL and rot.max() < IK_TOL, b

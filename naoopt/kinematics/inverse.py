@@ -66,14 +66,22 @@ def leg_geometry(robot: Robot, leg: str) -> LegGeometry:
     return LegGeometry(offsets[0], a, -offsets[3][2], -offsets[4][2], sole.placement.matrix)
 
 
-def _rx(a: ca.SX) -> ca.SX:
-    c, s = ca.cos(a), ca.sin(a)
+def _rx_cs(c: ca.SX, s: ca.SX) -> ca.SX:
+    """Rotation about x with cosine c and sine s."""
     return ca.vertcat(ca.horzcat(1, 0, 0), ca.horzcat(0, c, -s), ca.horzcat(0, s, c))
 
 
-def _ry(a: ca.SX) -> ca.SX:
-    c, s = ca.cos(a), ca.sin(a)
+def _ry_cs(c: ca.SX, s: ca.SX) -> ca.SX:
+    """Rotation about y with cosine c and sine s."""
     return ca.vertcat(ca.horzcat(c, 0, s), ca.horzcat(0, 1, 0), ca.horzcat(-s, 0, c))
+
+
+def _rx(a: ca.SX) -> ca.SX:
+    return _rx_cs(ca.cos(a), ca.sin(a))
+
+
+def _ry(a: ca.SX) -> ca.SX:
+    return _ry_cs(ca.cos(a), ca.sin(a))
 
 
 def _yaw_frame(axis: np.ndarray) -> tuple[float, float]:
@@ -104,12 +112,22 @@ def _solve(g: LegGeometry, T: ca.SX, knee: float, roll: float, hip: float) -> tu
     v = R_f.T @ (ca.DM(g.hip) - p_a)  # hip seen from the ankle (Eq. 9)
     c4, margin = _reach(g, ca.dot(v, v))
     q4 = knee * ca.acos(c4)  # Eqs. 10-11: the knee from the distance
-    wx, wz = -lt * knee * ca.sqrt(1 - c4**2), lt * c4 + lb  # (-lt sin q4, lt cos q4 + lb)
+    s4 = knee * ca.sqrt(1 - c4**2)
+    wx, wz = -lt * s4, lt * c4 + lb  # (-lt sin q4, lt cos q4 + lb)
     roll = roll * ca.if_else(v[2] >= 0, 1, -1)  # roll = +1: the ankle roll within +-pi/2
     uz = roll * ca.sqrt(v[1] ** 2 + v[2] ** 2)
-    q6 = ca.atan2(roll * v[1], roll * v[2])
-    q5 = ca.atan2(wx * uz - wz * v[0], wx * v[0] + wz * uz)  # the turn from w to u, in (-pi, pi]
-    R_h = R_f @ _rx(q6).T @ _ry(q4 + q5).T  # Eq. 12
+    # cos and sin of q6, and of q5 (the turn from w to u), as normalised vectors, so that Eq. 12
+    # needs no trigonometric calls; with the hip on the ankle's x axis (uz = 0) the roll is free
+    # and taken as 0 (pi on the other roll branch).
+    flat = uz == 0
+    c6, s6 = ca.if_else(flat, roll, v[2] / uz), ca.if_else(flat, 0, v[1] / uz)
+    q6 = ca.atan2(s6, c6)
+    y5, x5 = wx * uz - wz * v[0], wx * v[0] + wz * uz
+    n5 = ca.sqrt(x5**2 + y5**2)
+    c5, s5 = ca.if_else(n5 == 0, 1, x5 / n5), ca.if_else(n5 == 0, 0, y5 / n5)
+    q5 = ca.atan2(s5, c5)  # in (-pi, pi]
+    c45, s45 = c4 * c5 - s4 * s5, s4 * c5 + c4 * s5
+    R_h = R_f @ _rx_cs(c6, s6).T @ _ry_cs(c45, s45).T
     sign, psi = _yaw_frame(g.yaw_axis)
     Rp = _rx(ca.DM(-psi)) @ R_h  # = Rz(sign q1) Rx(q2 - psi) Ry(q3)
     cb = hip * ca.sqrt(Rp[2, 0] ** 2 + Rp[2, 2] ** 2)  # cos(q2 - psi); sin(q2 - psi) = Rp[2, 1]
