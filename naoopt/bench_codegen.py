@@ -69,9 +69,12 @@ double naoopt_bench_c(int which, const double* x, const double* T, int n) {
 /* tau (12) and dtau (12 x 36, column-major) at the state x */
 void naoopt_bench_check(const double* x, double* tau, double* dtau) {
   const double* arg[3] = {x, x + 12, x + 24}; double* res[1];
-  casadi_int a, r, iw_n, w_n;
+  casadi_int a, r, iw_n, w_n, iw2, w2;
   %(p)sinverse_dynamics_derivatives_work(&a, &r, &iw_n, &w_n);
-  casadi_int* iw = malloc(sizeof(casadi_int) * (iw_n + 64)); double* w = malloc(sizeof(double) * (w_n + 4096));
+  %(p)sinverse_dynamics_work(&a, &r, &iw2, &w2);
+  if (iw2 > iw_n) iw_n = iw2;
+  if (w2 > w_n) w_n = w2;
+  casadi_int* iw = malloc(sizeof(casadi_int) * (iw_n + 1)); double* w = malloc(sizeof(double) * (w_n + 1));
   res[0] = tau; %(p)sinverse_dynamics(arg, res, iw, w, 0);
   res[0] = dtau; %(p)sinverse_dynamics_derivatives(arg, res, iw, w, 0);
   free(iw); free(w);
@@ -91,7 +94,7 @@ _CPP_MAIN = r"""
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <functional>
+#include <cstdlib>
 #include <vector>
 using namespace pinocchio;
 extern "C" double naoopt_bench_c(int which, const double* x, const double* T, int n);
@@ -162,27 +165,25 @@ int main(int argc, char** argv) {
       std::printf(" %%.17g %%.17g", dtau_c[144 * b + 12 * j + i], %(sign)s[i] * %(sign)s[j] * D(%(perm)s[i], %(perm)s[j]));
   }
   std::printf("\n");
-  auto time = [&](const std::function<void(int)>& fn) {
+  auto time = [&](auto&& fn) {
     auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < n; ++k) fn(k);
     return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / n;
   };
-  struct Pair { const char* name; int which; std::function<void(int)> theirs; };
-  std::vector<Pair> pairs = {
-    {"inverse_dynamics", 0, [&](int k) { rnea(model, data, q[k], v[k], a[k]); }},
-    {"mass_matrix", 1, [&](int k) { crba(model, data, q[k], Convention::WORLD); }},
-    {"inverse_dynamics_derivatives", 2, [&](int k) { computeRNEADerivatives(model, data, q[k], v[k], a[k]); }},
-    {"ik_left", 3, [&](int k) { dls(k); }},
-  };
-  for (const Pair& p : pairs) {  // one loop of ours, one of theirs, alternately: both meet the same load
-    std::vector<double> ours, theirs, ratio;
+  // one loop of ours, one of theirs, alternately: both meet the same load
+  auto pair = [&](const char* name, int which, auto&& theirs) {
+    std::vector<double> ours_t, theirs_t, ratio;
     for (int rep = 0; rep < loops; ++rep) {
-      ours.push_back(naoopt_bench_c(p.which, x.data(), T.data(), n));
-      theirs.push_back(time(p.theirs));
-      ratio.push_back(ours.back() / theirs.back());
+      ours_t.push_back(naoopt_bench_c(which, x.data(), T.data(), n));
+      theirs_t.push_back(time(theirs));
+      ratio.push_back(ours_t.back() / theirs_t.back());
     }
-    std::printf("%%s %%.1f %%.1f %%.4f\n", p.name, median(ours), median(theirs), median(ratio));
-  }
+    std::printf("%%s %%.1f %%.1f %%.4f\n", name, median(ours_t), median(theirs_t), median(ratio));
+  };
+  pair("inverse_dynamics", 0, [&](int k) { rnea(model, data, q[k], v[k], a[k]); });
+  pair("mass_matrix", 1, [&](int k) { crba(model, data, q[k], Convention::WORLD); });
+  pair("inverse_dynamics_derivatives", 2, [&](int k) { computeRNEADerivatives(model, data, q[k], v[k], a[k]); });
+  pair("ik_left", 3, [&](int k) { dls(k); });
   std::vector<int> sorted_iters = iters; std::sort(sorted_iters.begin(), sorted_iters.end());
   std::printf("dls_iterations %%d\n", sorted_iters[n / 2]);
   std::printf("dls_worst_error %%.3g\n", worst);

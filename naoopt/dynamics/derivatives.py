@@ -20,7 +20,7 @@ where ``D_k x = Ydot_k x + x x* H_k`` (the derivative of the subtree's ``v x* Y 
 ``Y (x x v)``). The transposed product ``S_i^T D_i`` is ``Ydot_i S_i - S_i x* H_i`` (``Ydot`` is
 symmetric, the cross term antisymmetric), so each entry is a few 6-vector dot products.
 
-It shares nothing with :mod:`.rnea` beyond the link rotations; the tests check it against
+It shares nothing with :mod:`.rnea` beyond the link rotations and the skew matrix; the tests check it against
 Pinocchio's ``computeRNEADerivatives`` and against AD of the recursion.
 """
 

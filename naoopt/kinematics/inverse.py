@@ -114,13 +114,13 @@ def _solve(g: LegGeometry, T: ca.SX, knee: float, roll: float, hip: float) -> tu
     q4 = knee * ca.acos(c4)  # Eqs. 10-11: the knee from the distance
     s4 = knee * ca.sqrt(1 - c4**2)
     wx, wz = -lt * s4, lt * c4 + lb  # (-lt sin q4, lt cos q4 + lb)
-    roll = roll * ca.if_else(v[2] >= 0, 1, -1)  # roll = +1: the ankle roll within +-pi/2
+    branch, roll = roll, roll * ca.if_else(v[2] >= 0, 1, -1)  # roll = +1: the ankle roll within +-pi/2
     uz = roll * ca.sqrt(v[1] ** 2 + v[2] ** 2)
     # cos and sin of q6, and of q5 (the turn from w to u), as normalised vectors, so that Eq. 12
     # needs no trigonometric calls; with the hip on the ankle's x axis (uz = 0) the roll is free
     # and taken as 0 (pi on the other roll branch).
     flat = uz == 0
-    c6, s6 = ca.if_else(flat, roll, v[2] / uz), ca.if_else(flat, 0, v[1] / uz)
+    c6, s6 = ca.if_else(flat, branch, v[2] / uz), ca.if_else(flat, 0, v[1] / uz)
     q6 = ca.atan2(s6, c6)
     y5, x5 = wx * uz - wz * v[0], wx * v[0] + wz * uz
     n5 = ca.sqrt(x5**2 + y5**2)
