@@ -20,7 +20,7 @@ where ``D_k x = Ydot_k x + x x* H_k`` (the derivative of the subtree's ``v x* Y 
 ``Y (x x v)``). The transposed product ``S_i^T D_i`` is ``Ydot_i S_i - S_i x* H_i`` (``Ydot`` is
 symmetric, the cross term antisymmetric), so each entry is a few 6-vector dot products.
 
-It shares nothing with :mod:`.rnea` beyond the link rotations and the skew matrix; the tests check it against
+It shares nothing with :mod:`.rnea` beyond the links' world poses and the skew matrix; the tests check it against
 Pinocchio's ``computeRNEADerivatives`` and against AD of the recursion.
 """
 
@@ -29,7 +29,7 @@ from __future__ import annotations
 import casadi as ca
 
 from ..models import Tree
-from .rnea import _rotation, _skew
+from .rnea import _skew, poses
 
 Vec = tuple[ca.SX, ca.SX]  # a spatial vector: (angular, linear), 3 x 1 each
 
@@ -111,8 +111,6 @@ def rnea_derivatives(tree: Tree, q: ca.SX, qd: ca.SX, qdd: ca.SX, gravity: float
     """
     n = len(tree.links)
     zero = ca.SX.zeros(3)
-    R: list[ca.SX] = []
-    p: list[ca.SX] = []
     v: list[Vec] = []
     a: list[Vec] = []
     S: dict[int, Vec] = {}
@@ -122,13 +120,10 @@ def rnea_derivatives(tree: Tree, q: ca.SX, qd: ca.SX, qdd: ca.SX, gravity: float
     Yd: list[_Inertia] = []
     H: list[Vec] = []
     F: list[Vec] = []
-    for k, link in enumerate(tree.links):
+    for k, (link, (Rk, pk)) in enumerate(zip(tree.links, poses(tree, q), strict=True)):
         if link.parent < 0:
-            Rk, pk, vk, ak = ca.SX.eye(3), zero, (zero, zero), (zero, ca.SX([0.0, 0.0, gravity]))
+            vk, ak = (zero, zero), (zero, ca.SX([0.0, 0.0, gravity]))
         else:
-            Rl, pl = _rotation(link, q)
-            Rp, pp = R[link.parent], p[link.parent]
-            Rk, pk = Rp @ Rl, pp + Rp @ pl
             vk, ak = v[link.parent], a[link.parent]
             if link.axis is not None:
                 i = link.q_index
@@ -139,8 +134,6 @@ def rnea_derivatives(tree: Tree, q: ca.SX, qd: ca.SX, qdd: ca.SX, gravity: float
                 S[k] = Sk
                 vk = _add(vk, _scale(Sk, qd[i]))
                 ak = _add(_add(ak, _scale(Sk, qdd[i])), _scale(psi[k], qd[i]))
-        R.append(Rk)
-        p.append(pk)
         v.append(vk)
         a.append(ak)
         b = link.inertia
@@ -162,7 +155,7 @@ def rnea_derivatives(tree: Tree, q: ca.SX, qd: ca.SX, qdd: ca.SX, gravity: float
 
     ancestors: dict[int, list[int]] = {}
     for k, link in enumerate(tree.links):
-        up = ancestors.get(link.parent, []) if link.parent >= 0 else []
+        up = ancestors[link.parent] if link.parent >= 0 else []
         ancestors[k] = up + [k] if k in S else up
     dq = [[ca.SX(0)] * 12 for _ in range(12)]
     dqd = [[ca.SX(0)] * 12 for _ in range(12)]

@@ -79,18 +79,23 @@ def rnea(tree: Tree, q: ca.SX, qd: ca.SX, qdd: ca.SX, gravity: float = G) -> tup
     return ca.vertcat(*tau), f[0], m_[0]
 
 
+def poses(tree: Tree, q: ca.SX) -> list[tuple[ca.SX, ca.SX]]:
+    """Each link's frame in the root frame: (rotation (3x3), origin (3)), in link order."""
+    out: list[tuple[ca.SX, ca.SX]] = []
+    for link in tree.links:
+        if link.parent < 0:
+            out.append((ca.SX.eye(3), ca.SX.zeros(3)))
+        else:
+            Rl, pl = _rotation(link, q)
+            Rp, pp = out[link.parent]
+            out.append((Rp @ Rl, pp + Rp @ pl))
+    return out
+
+
 def bodies(tree: Tree, q: ca.SX) -> list[tuple[float, ca.SX, ca.SX, np.ndarray]]:
     """For each link with mass: (mass, CoM position (3), rotation (3x3) in the root frame, inertia)."""
     out = []
-    poses: list[tuple[ca.SX, ca.SX]] = []
-    for link in tree.links:
-        if link.parent < 0:
-            R, p = ca.SX.eye(3), ca.SX.zeros(3)
-        else:
-            Rl, pl = _rotation(link, q)
-            Rp, pp = poses[link.parent]
-            R, p = Rp @ Rl, pp + Rp @ pl
-        poses.append((R, p))
+    for link, (R, p) in zip(tree.links, poses(tree, q), strict=True):
         b = link.inertia
         if b.mass > 0 or np.any(b.matrix):
             out.append((b.mass, p + R @ ca.SX(b.com), R, b.matrix))
