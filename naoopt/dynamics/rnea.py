@@ -22,7 +22,10 @@ Gravity = float | tuple[float, float, float]
 
 def up(gravity: Gravity) -> ca.SX:
     """The root's upward acceleration that stands for gravity: (0, 0, g) for a magnitude g along
-    the root's -z, or minus a gravity vector given in the root frame (a slope: m/s^2, 3 numbers)."""
+    the root's -z, or minus a gravity vector given in the root frame (a slope: m/s^2, 3 numbers, or
+    a symbolic 3-vector: the optimiser's per-model kernel takes it as an input)."""
+    if isinstance(gravity, ca.SX):
+        return -gravity
     if isinstance(gravity, tuple):
         return -ca.SX(list(gravity))
     return ca.SX([0.0, 0.0, gravity])

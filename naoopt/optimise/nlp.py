@@ -27,7 +27,10 @@ import numpy as np
 from .. import models
 from ..gait import Problem, analyse, double_support, halfplanes, support_polygon, world_trajectories
 from ..models import Robot
-from .samples import N_Y, Rows, apply_wrench, local_size, path_rows, per_sample, rows
+from . import kernel, library
+from .kernel import N_L
+from .layout import Layout, data, graph, layout
+from .samples import Rows, path_rows, rows
 from .settings import Settings
 from .swing import SwingSpline, swing_spline
 from .torso import torso_spline
@@ -49,6 +52,8 @@ class Builder:
         self.dt = g.cycle_time / n
         self._polygon_cache: dict[int, tuple[list[np.ndarray], list[np.ndarray], list[np.ndarray]]] = {}
         self._rows: dict[int, Rows] = {}
+        self._feet_cache: dict[int, np.ndarray] = {}
+        self._basis_cache: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         #: Double support split: the other sole's wrench is a variable at each double-support sample.
         self.split = problem.contact.double_support == "split"
         c = problem.contact
@@ -70,11 +75,6 @@ class Builder:
         """Variables: the torso's, then (free feet) the swing sole's, then (split double support)
         the other sole's wrench at each double-support sample (6 each)."""
         return self.n_motion + 6 * len(self.wrench_index)
-
-    @property
-    def n_local(self) -> int:
-        """Entries of the local variables per sample, without its time (9 to 21)."""
-        return local_size(self.swing is not None, self.split) - 1
 
     def start(self, torso: np.ndarray | None = None) -> np.ndarray:
         """The start point: the Hermite fit of the paper's torso (or the given ``torso``
@@ -102,43 +102,72 @@ class Builder:
         """The other sole's origin in the stance sole's frame at sample ``i`` of ``step`` (m)."""
         return self.polygons(step)[2][i][1 - step] - self.polygons(step)[2][i][step]
 
-    def local_basis(self, step: int) -> tuple[np.ndarray, np.ndarray]:
-        """(B, c): the local motion of every sample of ``step``, ``B p + c`` stacked by sample
-        (``n_local`` rows each: the torso's 9, then the swing's 6)."""
+    def kernel_basis(self, step: int) -> tuple[np.ndarray, np.ndarray]:
+        """(B, c): the kernel's local state (:data:`~naoopt.optimise.kernel.L_LAYOUT`, in the stance
+        sole's frame) of every sample of ``step``, ``B p + c`` stacked by sample: the torso's
+        position, velocity and acceleration, the swing sole's (the problem's numbers, or with free
+        feet its x and z from the variables), the other sole's wrench (the variables of a
+        double-support sample, else zero)."""
+        if step in self._basis_cache:
+            return self._basis_cache[step]
         ts = self.step_times(step)
         n = len(ts)
+        B = np.zeros((n, N_L, self.n_params))
+        c = np.zeros((n, N_L))
         Bt, ct = self.spline.basis(ts)
-        blocks = [np.hstack([Bt, np.zeros((Bt.shape[0], self.n_params - Bt.shape[1]))]).reshape(n, 9, -1)]
-        consts = [ct.reshape(n, 9)]
+        B[:, 0:9, : Bt.shape[1]] = Bt.reshape(n, 9, -1)
+        feet = self.feet_states(step)  # (n, 2 soles, 9): position, velocity, acceleration in the world
+        stance = feet[:, step, 0:3]  # step 0 stands on the right sole (index 0), step 1 on the left
+        c[:, 0:9] = ct.reshape(n, 9)
+        c[:, 0:3] -= stance
+        c[:, 9:18] = feet[:, 1 - step]
+        c[:, 9:12] -= stance
         if self.swing is not None:
             Bs, cs = self.swing.basis(ts, self.n_params)
-            blocks.append(Bs.reshape(n, 6, -1))
-            consts.append(cs.reshape(n, 6))
-        if self.split:  # the sample's wrench variables (none, so zero, in single support)
-            Bw = np.zeros((n, 6, self.n_params))
-            for i in range(n):
-                if (step, i) in self.wrench_index:
-                    k = self.n_motion + 6 * self.wrench_index[(step, i)]
-                    Bw[i, :, k : k + 6] = np.eye(6)
-            blocks.append(Bw)
-            consts.append(np.zeros((n, 6)))
-        B = np.concatenate(blocks, axis=1).reshape(n * self.n_local, -1)
-        return B, np.concatenate(consts, axis=1).ravel()
+            Bs, cs = Bs.reshape(n, 6, -1), cs.reshape(n, 6)
+            for k, row in enumerate((9, 11, 12, 14, 15, 17)):  # x, z, x', z', x'', z''
+                B[:, row] = Bs[:, k]
+                c[:, row] = cs[:, k]
+        for i in range(n):
+            if (step, i) in self.wrench_index:
+                k = self.n_motion + 6 * self.wrench_index[(step, i)]
+                B[i, 18:24, k : k + 6] = np.eye(6)
+        self._basis_cache[step] = (B.reshape(n * N_L, -1), c.ravel())
+        return self._basis_cache[step]
 
-    def sample_function(self, step: int) -> ca.Function:
-        """(t, l) -> y at one sample of ``step`` (:func:`~naoopt.optimise.samples.per_sample`)."""
-        return self._sample_functions[step]
+    def feet_states(self, step: int) -> np.ndarray:
+        """The problem's soles at every sample of ``step``: (n, 2, 9), the right then the left sole's
+        position, velocity and acceleration in the ground frame (m, m/s, m/s^2)."""
+        if step not in self._feet_cache:
+            t = ca.SX.sym("t")
+            w = world_trajectories(self.problem.gait, t, step)
+            e = ca.vertcat(w["r_sole"], w["l_sole"])
+            de = ca.jacobian(e, t)
+            f = ca.Function("feet", [t], [ca.vertcat(e, de, ca.jacobian(de, t))])
+            v = np.array(f.map(len(self.step_times(step)))(self.step_times(step)[None, :])).T  # (n, 18)
+            self._feet_cache[step] = np.stack(
+                [v[:, [0, 1, 2, 6, 7, 8, 12, 13, 14]], v[:, [3, 4, 5, 9, 10, 11, 15, 16, 17]]], 1
+            )
+        return self._feet_cache[step]
+
+    def kernel_constants(self) -> np.ndarray:
+        """The kernel's numbers ``a`` of this problem (:func:`~naoopt.optimise.kernel.constants`)."""
+        g = self.problem.ground
+        s = self.settings
+        return kernel.constants(g.gravity(), g.torso_rotation, s.weights, s.cost, s.energy_smoothing)
 
     @cached_property
-    def _sample_functions(self) -> tuple[ca.Function, ca.Function]:
-        return tuple(
-            per_sample(self.robot, self.problem.gait, self.settings, k, self.problem.ground, self.split) for k in (0, 1)
-        )  # type: ignore[return-value]
+    def layout(self) -> Layout:
+        """The structure of the NLP with all its rows (:class:`~naoopt.optimise.layout.Layout`)."""
+        return layout(self)
 
-    @cached_property
-    def _parts_functions(self) -> tuple[ca.Function, ca.Function]:
-        args = (self.robot, self.problem.gait, self.settings)
-        return tuple(per_sample(*args, k, self.problem.ground, split=False, parts=True) for k in (0, 1))  # type: ignore[return-value]
+    def layout_for(self, keep: np.ndarray | None) -> Layout:
+        """The structure of the NLP holding the rows ``keep`` (a working set; None: all)."""
+        return self.layout if keep is None else layout(self, keep)
+
+    def data(self, lay: Layout | None = None) -> np.ndarray:
+        """The NLP's numbers in ``lay`` (default :attr:`layout`): its parameter vector."""
+        return data(self, lay or self.layout)
 
     def rows(self, step: int) -> Rows:
         """The constraint rows of ``step`` (numbers; computed once)."""
@@ -151,41 +180,25 @@ class Builder:
         """The linear path constraints on a fine grid (:func:`~naoopt.optimise.samples.path_rows`)."""
         return path_rows(self)
 
+    def bounds(self) -> tuple[np.ndarray, np.ndarray, list[tuple[str, float]]]:
+        """(lbg, ubg, labels) of every constraint row: step 0's, step 1's, the path's; the label of
+        a row is (kind, time)."""
+        R0, R1 = self.rows(0), self.rows(1)
+        _, _, lo, up, path_labels = self.path_rows
+        return (
+            np.concatenate([R0.lower, R1.lower, lo]),
+            np.concatenate([R0.upper, R1.upper, up]),
+            [*R0.labels, *R1.labels, *path_labels],
+        )
+
     def build(self) -> tuple[dict[str, ca.MX], np.ndarray, np.ndarray, list[tuple[str, float]]]:
-        """(nlp, lbg, ubg, labels): the label of each constraint row is (kind, time)."""
-        p = ca.MX.sym("p", self.n_params)
-        J, g, lbg, ubg, labels = 0, [], [], [], []
-        for step in (0, 1):
-            ts = self.step_times(step)
-            n = len(ts)
-            B, c = self.local_basis(step)
-            if not self.split:
-                H = ca.mtimes(ca.sparsify(ca.DM(B)), p) + ca.DM(c)
-                local = ca.vertcat(ca.reshape(H, self.n_local, n), ca.DM(ts[None, :]))
-                y = self.sample_function(step).map(f"m{step}", "serial", n, [], [])(ts[None, :], local)  # N_Y x N
-            else:  # the wrench applied outside the mapped motion, where it touches its own sample only
-                m = self.n_local - 6
-                B3, c3 = B.reshape(n, self.n_local, -1), c.reshape(n, self.n_local)
-                Bm, Bw = B3[:, :m].reshape(n * m, -1), B3[:, m:].reshape(n * 6, -1)
-                H = ca.mtimes(ca.sparsify(ca.DM(Bm)), p) + ca.DM(c3[:, :m].ravel())
-                local = ca.vertcat(ca.reshape(H, m, n), ca.DM(ts[None, :]))
-                f = self._parts_functions[step].map(f"m{step}", "serial", n, [], [])
-                y0, jt = f(ts[None, :], local)
-                w = ca.reshape(ca.mtimes(ca.sparsify(ca.DM(Bw)), p), 6, n)
-                y = apply_wrench(y0, jt, w, self.settings)
-            J += self.dt * ca.sum2(y[N_Y - 1, :])
-            R = self.rows(step)
-            g.append(ca.mtimes(R.S, ca.reshape(y, N_Y * len(ts), 1)) - ca.DM(R.offset))
-            lbg.append(R.lower)
-            ubg.append(R.upper)
-            labels += R.labels
-        A, c, lo, up, path_labels = self.path_rows
-        g.append(ca.mtimes(ca.sparsify(ca.DM(A)), p) + ca.DM(c))
-        lbg.append(lo)
-        ubg.append(up)
-        labels += path_labels
-        nlp = {"x": p, "f": J, "g": ca.vertcat(*g)}
-        return nlp, np.concatenate(lbg), np.concatenate(ubg), labels
+        """(nlp, lbg, ubg, labels): the NLP of CasADi expressions with this problem's numbers as
+        constants and the kernel evaluated by CasADi (:func:`~naoopt.optimise.layout.graph`)."""
+        x = ca.MX.sym("x", self.n_params)
+        k = library.symbolic(self.robot)
+        f, g = graph(self.layout, (k["nlp_y0"], k["nlp_y1"]), x, ca.DM(self.data()))
+        lbg, ubg, labels = self.bounds()
+        return {"x": x, "f": f, "g": g}, lbg, ubg, labels
 
     def polygons(self, step: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
         """Edge normals and offsets (A zmp <= b) of the support polygon at each sample of ``step``

@@ -1,14 +1,11 @@
 """What the optimiser sees at one sample: the per-sample outputs y and the constraint rows on them.
 
-At every sample the NLP depends on its variables only through the local motion ``l``: the
-torso's position, velocity and acceleration (9 numbers) and, with free feet, the swing sole's
-(x, z and their two derivatives: 6 more), each affine in the variables (``l = B_i p + c_i``).
-Per sample, a CasADi function (t, l, t0) -> y evaluates the closed-form IK and the recursive
-dynamics (:func:`naoopt.gait.motion_function`) and returns y (:data:`Y_LAYOUT`); every
-constraint row is a fixed linear map of y, ``g_i = S_i y_i - c_i`` (the support polygons are
-numbers, because the feet are fixed in double support). Both the NLP of CasADi expressions
-(:mod:`~naoopt.optimise.nlp`) and its compiled form (:mod:`~naoopt.optimise.compiled`) are
-assembled from these two pieces.
+At every sample the NLP depends on its variables only through the local state ``l``
+(:mod:`~naoopt.optimise.kernel`: the torso's and the swing sole's position, velocity and
+acceleration, the other sole's wrench), affine in the variables (``l = B_i p + c_i``). The
+kernel returns y (:data:`Y_LAYOUT`); every constraint row is a linear map of y,
+``g_i = S_i y_i - c_i`` (the support polygons are numbers, because the feet are fixed in double
+support). The NLP (:mod:`~naoopt.optimise.layout`) is assembled from these pieces.
 """
 
 from __future__ import annotations
@@ -18,8 +15,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .. import dynamics
-from ..gait import double_support, local_quadratic, motion_function
+from ..gait import double_support
 from ..models import JOINT_NAMES
 
 #: The per-sample outputs y: (name, size), in order.
@@ -39,90 +35,6 @@ Y_LAYOUT = (
 N_Y = sum(n for _, n in Y_LAYOUT)
 #: Index of the first entry of each output in y.
 Y = {name: sum(n for _, n in Y_LAYOUT[:k]) for k, (name, _) in enumerate(Y_LAYOUT)}
-
-
-def local_size(free_feet: bool, split: bool = False) -> int:
-    """Entries of the local variables l per sample, its time t0 last: the torso's 9, the free swing
-    sole's 6, the other sole's wrench 6 (double support split), t0: 10 to 22."""
-    return 10 + 6 * free_feet + 6 * split
-
-
-def wrench_slice(free_feet: bool) -> slice:
-    """Where the other sole's wrench sits in l (after the torso and the free swing)."""
-    start = 15 if free_feet else 9
-    return slice(start, start + 6)
-
-
-def local_swing(t: ca.SX, par: ca.SX) -> ca.SX:
-    """The swing sole (x, z) about the sample time ``par[-1]``: ``par[9:11]``, velocity, acceleration."""
-    dt = t - par[par.shape[0] - 1]
-    return par[9:11] + par[11:13] * dt + 0.5 * par[13:15] * dt**2
-
-
-def per_sample(
-    robot: object,
-    gait: object,
-    settings: object,
-    step: int,
-    ground: object = None,
-    split: bool = False,
-    parts: bool = False,
-) -> ca.Function:
-    """(t, l) -> y (:data:`Y_LAYOUT`) at one sample of ``step`` (0: right stance, 1: left stance).
-
-    With ``split`` the other sole's wrench w (in l) enters the torques as in double support,
-    ``tau = tau_stance - J_other^T w`` (:func:`naoopt.dynamics.inverse_with_contact`); the basis
-    keeps it 0 at single-support samples. With ``parts`` (and not ``split``): (t, l) -> (y, jt),
-    y without the wrench and ``jt`` = vec(J_other^T) (72), so that the wrench can be applied
-    outside (the NLP of CasADi expressions does, to keep its Jacobian's structure)."""
-    free = settings.feet == "free"  # type: ignore[attr-defined]
-    n_l = local_size(free, split)
-    f = motion_function(robot, gait, step, local_quadratic, n_l, local_swing if free else None, ground)  # type: ignore[arg-type]
-    t, loc = ca.SX.sym("t"), ca.SX.sym("l", n_l)
-    out = dict(zip(f.name_out(), f(t, loc)))
-    tau = out["tau"]
-    w = ca.SX.zeros(6)
-    if split:
-        stance, other = ("r_sole", "l_sole") if step == 0 else ("l_sole", "r_sole")
-        w = loc[wrench_slice(free)]
-        tau = tau - dynamics.contact_jacobian(robot, stance, other)(out["q"]).T @ w  # type: ignore[arg-type]
-    if settings.cost == "torque":  # type: ignore[attr-defined]
-        c = ca.dot(ca.DM(settings.weights), tau**2)  # type: ignore[attr-defined]
-    else:
-        c = ca.sqrt(ca.dot(tau, out["qd"]) ** 2 + settings.energy_smoothing**2)  # type: ignore[attr-defined]
-    # the stance sole rests on the ground (z = 0): the hip height is the hip midpoint's z (along the normal)
-    y = ca.vertcat(
-        out["zmp"],
-        out["q"],
-        out["qd"],
-        tau,
-        out["reach"],
-        out["fz"],
-        out["hips"][2],
-        out["swing_z"],
-        out["wrench"],
-        w,
-        c,
-    )
-    if parts:
-        stance, other = ("r_sole", "l_sole") if step == 0 else ("l_sole", "r_sole")
-        jt = ca.vec(dynamics.contact_jacobian(robot, stance, other)(out["q"]).T)  # type: ignore[arg-type]
-        return ca.Function(f"nlp_yj{step}", [t, loc], [y, jt], ["t", "l"], ["y", "jt"], {"cse": True})
-    return ca.Function(f"nlp_y{step}", [t, loc], [y], ["t", "l"], ["y"], {"cse": True})
-
-
-def apply_wrench(y: ca.MX, jt: ca.MX, w: ca.MX, settings: object) -> ca.MX:
-    """The outputs of every sample (N_Y x n) with the other sole's wrench ``w`` (6 x n) applied
-    to y computed without it: tau - J^T w, the wrench entries and the cost."""
-    tau = y[Y["tau"] : Y["tau"] + 12, :]
-    for k in range(6):
-        tau = tau - jt[12 * k : 12 * k + 12, :] * ca.repmat(w[k, :], 12, 1)
-    if settings.cost == "torque":  # type: ignore[attr-defined]
-        c = ca.sum1(ca.repmat(ca.DM(settings.weights), 1, tau.shape[1]) * tau**2)  # type: ignore[attr-defined]
-    else:
-        power = ca.sum1(tau * y[Y["qd"] : Y["qd"] + 12, :])
-        c = ca.sqrt(power**2 + settings.energy_smoothing**2)  # type: ignore[attr-defined]
-    return ca.vertcat(y[: Y["tau"], :], tau, y[Y["tau"] + 12 : Y["w"], :], w, c)
 
 
 @dataclass(frozen=True)

@@ -1,18 +1,171 @@
 """Solving the NLP with IPOPT through CasADi, from the Hermite fit of the paper's torso splines
-or (``[optimise] start = "preview"``) of the preview-control gait's hips."""
+or (``[optimise] start = "preview"``) of the preview-control gait's hips.
+
+Evaluators: ``"compiled"`` (the default) evaluates the per-sample kernel as compiled C, one
+library per model (:mod:`~naoopt.optimise.library`), with the chain-rule derivatives and the
+Gauss-Newton Hessian of :mod:`~naoopt.optimise.compiled`; ``"casadi"`` evaluates the same NLP with
+CasADi's virtual machine and its exact AD Hessian (the reference: both reach the same optimum).
+A solver is built once per layout (:class:`~naoopt.optimise.layout.Layout`), evaluator and
+options and kept for the process: a problem with the same layout (other step length, step time,
+weights, limits, ground) reuses it, with its numbers as the NLP's parameters.
+"""
 
 from __future__ import annotations
 
+import re
+import sys
 import time
+from collections import OrderedDict
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import TextIO
 
 import casadi as ca
 import numpy as np
 
+from ..errors import InputError
 from ..gait import PreviewGait, Problem, preview_gaits
 from ..models import Robot
+from . import library, working_set
+from .compiled import derivatives
+from .layout import Layout, graph
 from .nlp import Builder
 from .result import Result
 from .settings import Settings
+
+EVALUATORS = ("compiled", "casadi")
+#: IPOPT's iteration table (its header and rows): what the log keeps unless verbose.
+_ITERATION = re.compile(r"^\s*(iter\s+objective|\d+[rR]?\s+[-+0-9.eE]+\s)")
+_SOLVERS: OrderedDict[tuple[object, ...], ca.Function] = OrderedDict()
+_KEEP = 16  # solvers kept per process (one per layout, evaluator and options)
+
+
+class _IterationLines:
+    """A stand-in for ``sys.stdout`` that passes IPOPT's iteration lines only."""
+
+    def __init__(self, out: TextIO) -> None:
+        self.out, self.buffer = out, ""
+
+    def write(self, text: str) -> int:
+        self.buffer += text
+        *lines, self.buffer = self.buffer.split("\n")
+        for line in lines:
+            if _ITERATION.match(line):
+                self.out.write(line + "\n")
+        return len(text)
+
+    def flush(self) -> None:
+        self.out.flush()
+
+
+@contextmanager
+def ipopt_log(level: str) -> Iterator[None]:
+    """``"iterations"``: only IPOPT's iteration table reaches stdout (no banner, no statistics);
+    ``"verbose"`` or ``"quiet"``: as IPOPT prints it (nothing when quiet)."""
+    if level != "iterations":
+        yield
+        return
+    old = sys.stdout
+    sys.stdout = _IterationLines(old)  # type: ignore[assignment]
+    try:
+        yield
+    finally:
+        sys.stdout = old
+
+
+def evaluator_of(evaluator: str | None, compiled: bool | None) -> str:
+    """The evaluator named, or by the older ``compiled`` flag (True: compiled, False: casadi)."""
+    if evaluator is None:
+        return "casadi" if compiled is False else "compiled"
+    if evaluator not in EVALUATORS:
+        raise InputError("evaluator", " or ".join(repr(e) for e in EVALUATORS), repr(evaluator))
+    if compiled is not None and (compiled != (evaluator == "compiled")):
+        raise InputError(
+            "compiled", f"nothing, or {evaluator == 'compiled'} with evaluator={evaluator!r}", repr(compiled)
+        )
+    return evaluator
+
+
+#: IPOPT's options of a warm start (a re-plan, a working set's next round): the multipliers of the
+#: last solution are kept and its point is barely pushed into the interior.
+WARM = {
+    "warm_start_init_point": "yes",
+    "warm_start_bound_push": 1e-9,
+    "warm_start_bound_frac": 1e-9,
+    "warm_start_slack_bound_push": 1e-9,
+    "warm_start_slack_bound_frac": 1e-9,
+    "warm_start_mult_bound_push": 1e-9,
+    "mu_init": 1e-6,
+}
+#: Rounds of the working set before a solve gives up adding rows.
+MAX_ROUNDS = 8
+#: A row outside the working set joins it when violated by more than this: the dropped rows hold
+#: exactly at the answer (to round-off), so that it is the full problem's optimum.
+GROW = 1e-9
+
+
+def solver(
+    lay: Layout,
+    robot: Robot,
+    settings: Settings,
+    evaluator: str = "compiled",
+    quiet: bool = False,
+    jit: bool = False,
+    expand: bool = False,
+    options: dict[str, object] | None = None,
+) -> ca.Function:
+    """The IPOPT solver of layout ``lay`` (built, or the one built before for the same layout,
+    model, evaluator and options). Its parameter ``p`` takes :meth:`Builder.data`."""
+    extra = dict(options or {})
+    key = (lay.key(), robot.parameter_hash, evaluator, quiet, jit, expand, settings.tol, settings.max_iter,
+           repr(sorted(extra.items())))  # fmt: skip
+    if key in _SOLVERS:
+        _SOLVERS.move_to_end(key)
+        return _SOLVERS[key]
+    x, P = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", lay.n_p)
+    fns = library.functions(robot) if evaluator == "compiled" else library.symbolic(robot)
+    f, g = graph(lay, (fns["nlp_y0"], fns["nlp_y1"]), x, P)
+    opts: dict[str, object] = {
+        "ipopt": {
+            "tol": settings.tol,
+            "max_iter": settings.max_iter,
+            "print_level": 0 if quiet else 5,
+            "sb": "yes",
+            "mu_strategy": "adaptive",
+            # the quantities are already O(1) in SI units; IPOPT's gradient-based scaling doubled
+            # the iterations on the paper's problem (29 -> 15 without it, same optimum)
+            "nlp_scaling_method": "none",
+            **extra,
+        },
+        "print_time": False,
+        "show_eval_warnings": False,  # IPOPT's trial points where a leg overstretches (NaN): it backtracks
+        "expand": expand,
+    }
+    if jit:
+        opts.update({"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O1"], "verbose": False}})
+    if evaluator == "compiled":
+        opts.update(derivatives(lay, fns, g.shape[0]))
+        opts.update({"calc_lam_p": False, "calc_lam_x": False, "bound_consistency": False, "expand": False})
+    s = ca.nlpsol("torso", "ipopt", {"x": x, "p": P, "f": f, "g": g}, opts)
+    _SOLVERS[key] = s
+    while len(_SOLVERS) > _KEEP:
+        _SOLVERS.popitem(last=False)
+    return s
+
+
+_ROWS: OrderedDict[tuple[object, ...], ca.Function] = OrderedDict()
+
+
+def all_rows(lay: Layout, robot: Robot, evaluator: str = "compiled") -> ca.Function:
+    """(x, p) -> (f, g): the objective and every row of layout ``lay`` (the working set's check)."""
+    key = (lay.key(), robot.parameter_hash, evaluator)
+    if key not in _ROWS:
+        x, P = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", lay.n_p)
+        fns = library.functions(robot) if evaluator == "compiled" else library.symbolic(robot)
+        _ROWS[key] = ca.Function("rows", [x, P], list(graph(lay, (fns["nlp_y0"], fns["nlp_y1"]), x, P)))
+        while len(_ROWS) > _KEEP:
+            _ROWS.popitem(last=False)
+    return _ROWS[key]
 
 
 def optimise(
@@ -21,54 +174,35 @@ def optimise(
     jit: bool | None = None,
     robot: Robot | None = None,
     expand: bool = False,
-    compiled: bool = False,
+    compiled: bool | None = None,
     settings: Settings | None = None,
     preview: PreviewGait | None = None,
+    evaluator: str | None = None,
+    verbose: bool = False,
+    working_set: bool = True,
 ) -> Result:
     """Solve the problem's NLP from the paper's torso splines, or the preview gait's hips.
 
     Args:
         problem: The problem, with its ``[optimise]`` settings.
-        quiet: No IPOPT iteration log.
-        jit: Compile the NLP's functions (overrides the file's ``optimise.jit``).
+        quiet: No IPOPT log.
+        jit: Compile the NLP's graph with CasADi's jit (overrides the file's ``optimise.jit``).
         robot: Override the problem's model.
-        expand: Expand the NLP into one SX graph before solving (2.5x faster iterations, but
-            a longer build: worth it for repeated solves).
-        compiled: Evaluate the per-sample functions and their exact derivatives as generated C
-            (:mod:`naoopt.optimise.compiled`; compiled once per model and settings, then cached).
+        expand: Expand the NLP into one SX graph before solving (the ``casadi`` evaluator only).
+        compiled: The older switch: True for ``evaluator="compiled"``, False for ``"casadi"``.
         settings: Override the problem's ``[optimise]`` table (e.g. a benchmark's variant).
         preview: With ``[optimise] start = "preview"``, the preview gait to start from (default:
             computed here; the multibody-corrected one where ``[preview] multibody``).
+        evaluator: ``"compiled"`` (default) or ``"casadi"`` (see the module docstring).
+        verbose: IPOPT's whole log (banner, problem sizes, statistics); by default only its
+            iteration lines.
+        working_set: Solve with a working set of rows (:mod:`~naoopt.optimise.working_set`);
+            False: every row in one NLP (the same optimum, more work per iteration).
     """
-    b = Builder(problem, robot, settings)
-    nlp, lbg, ubg, labels = b.build()
-    use_jit = b.settings.jit if jit is None else jit
-    opts: dict[str, object] = {
-        "ipopt": {
-            "tol": b.settings.tol,
-            "max_iter": b.settings.max_iter,
-            "print_level": 0 if quiet else 5,
-            "sb": "yes",
-            "mu_strategy": "adaptive",
-            # the quantities are already O(1) in SI units; IPOPT's gradient-based scaling doubled
-            # the iterations on the paper's problem (29 -> 15 without it, same optimum)
-            "nlp_scaling_method": "none",
-        },
-        "print_time": False,
-        "show_eval_warnings": False,  # IPOPT's trial points where a leg overstretches (NaN): it backtracks
-        "expand": expand,
-    }
-    if use_jit:
-        opts.update({"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O1"], "verbose": False}})
+    ev = evaluator_of(evaluator, compiled)
     t_build = time.perf_counter()
-    if compiled:
-        from . import compiled as compiled_nlp
-
-        nlp, extra = compiled_nlp.build(b, len(lbg))
-        opts.update(extra)
-        opts.update({"calc_lam_p": False, "calc_lam_x": False, "bound_consistency": False, "expand": False})
-    solver = ca.nlpsol("torso", "ipopt", nlp, opts)
-    t_build = time.perf_counter() - t_build
+    b = Builder(problem, robot, settings)
+    use_jit = b.settings.jit if jit is None else jit
     torso0 = None
     if b.settings.start == "preview":
         if preview is None:
@@ -76,31 +210,98 @@ def optimise(
             preview = corrected or first
         torso0 = b.spline.fit_samples(preview.analysis.t, preview.analysis.data["hips"])
     p0 = b.start(torso0)
-    f0 = float(ca.Function("f", [nlp["x"]], [nlp["f"]])(p0))
-    t0 = time.perf_counter()
-    sol = solver(x0=p0, lbg=lbg, ubg=ubg)  # IPOPT's log (unless quiet) shows iteration, objective, inf_pr
-    wall = time.perf_counter() - t0
-    stats = solver.stats()
-    p = np.array(sol["x"]).ravel()
-    gval = np.array(sol["g"]).ravel()
-    viol = np.maximum(lbg - gval, gval - ubg)
+    log = "quiet" if quiet else "verbose" if verbose else "iterations"
+    return solve(b, p0, ev, log, keep=None if working_set else np.arange(len(b.bounds()[0])),
+                 jit=use_jit, expand=expand, t_build=t_build)  # fmt: skip
+
+
+def solve(
+    b: Builder,
+    x0: np.ndarray,
+    evaluator: str = "compiled",
+    log: str = "quiet",
+    keep: np.ndarray | None = None,
+    warm: dict[str, np.ndarray] | None = None,
+    lbx: np.ndarray | None = None,
+    ubx: np.ndarray | None = None,
+    jit: bool = False,
+    expand: bool = False,
+    t_build: float | None = None,
+) -> Result:
+    """Solve ``b``'s NLP from ``x0`` with a working set of rows (``keep``: indices into
+    :meth:`Builder.bounds`' rows; default :func:`~naoopt.optimise.working_set.initial`), grown
+    until every row holds (see :mod:`~naoopt.optimise.working_set`). ``warm``: ``lam_g`` (all
+    rows) and ``lam_x`` of an earlier solution, to warm-start from; ``lbx``, ``ubx``: bounds on
+    the variables (a fixed start state)."""
+    t_start = time.perf_counter() if t_build is None else t_build
+    lbg, ubg, labels = b.bounds()
+    P_all = b.data()
+    rows = all_rows(b.layout, b.robot, evaluator)
+    f0, g0 = (np.array(v).ravel() for v in rows(x0, P_all))
+    if keep is None:
+        keep = working_set.initial(labels, g0, lbg, ubg, b.dt, b.problem.gait.cycle_time)
+    lam_g = np.zeros(len(lbg)) if not warm else np.asarray(warm["lam_g"], dtype=float)
+    lam_x = None if not warm else np.asarray(warm["lam_x"], dtype=float)
+    x = np.asarray(x0, dtype=float)
+    rounds, stats = [], {}
+    t_setup = time.perf_counter() - t_start
+    wall = 0.0
+    for k in range(MAX_ROUNDS):
+        lay = b.layout_for(keep)
+        warm_start = bool(warm) and k == 0  # a later round starts from the last point, its multipliers anew
+        S = solver(lay, b.robot, b.settings, evaluator, log == "quiet", jit, expand, WARM if warm_start else None)
+        args: dict[str, object] = {"x0": x, "p": b.data(lay), "lbg": lbg[keep], "ubg": ubg[keep]}
+        if lbx is not None:
+            args.update({"lbx": lbx, "ubx": ubx})
+        if warm_start:
+            args["lam_g0"] = lam_g[keep]
+            if lam_x is not None:
+                args["lam_x0"] = lam_x
+        t0 = time.perf_counter()
+        with ipopt_log(log):
+            sol = S(**args)
+        wall += time.perf_counter() - t0
+        st = dict(S.stats())
+        x = np.array(sol["x"]).ravel()
+        lam_g = np.zeros(len(lbg))
+        lam_g[keep] = np.array(sol["lam_g"]).ravel()
+        lam_x = np.array(sol["lam_x"]).ravel()
+        _, g = (np.array(v).ravel() for v in rows(x, P_all))
+        viol = np.maximum(lbg - g, g - ubg)
+        tol = max(1e-6, 10 * b.settings.tol)
+        new = np.setdiff1d(np.flatnonzero(~(viol <= GROW)), keep)
+        rounds.append({"rows": int(len(keep)), "iterations": int(st["iter_count"]), "status": st["return_status"],
+                       "added": int(len(new))})  # fmt: skip
+        for name, v in st.items():
+            if name.startswith(("t_wall_", "t_proc_", "n_call_")):
+                stats[name] = stats.get(name, 0) + v
+        stats.update({k2: st[k2] for k2 in ("return_status", "success", "unified_return_status") if k2 in st})
+        if not st["success"] or not len(new):
+            break
+        keep = working_set.grow(keep, new, labels)
+    stats["iter_count"] = sum(r["iterations"] for r in rounds)
+    stats["t_wall_total"] = wall
+    stats["rounds"] = rounds
+    stats["rows"] = int(len(lbg))
+    stats["t_build"] = t_setup
+    stats["lam_g"], stats["lam_x"], stats["keep"] = lam_g, lam_x, np.asarray(keep)
     bad = [
         {"constraint": labels[i][0], "t": float(labels[i][1]), "by": float(viol[i])}
-        for i in np.flatnonzero(viol > max(1e-6, 10 * b.settings.tol))
+        for i in np.flatnonzero(~(viol <= tol))
     ]
-    stats["t_build"] = t_build
+    f = float(np.array(rows(x, P_all)[0]).ravel()[0])
     return Result(
         str(stats["return_status"]),
-        bool(stats["success"]),
+        bool(stats["success"]) and not bad,
         int(stats["iter_count"]),
         wall,
-        float(sol["f"]),
-        f0,
-        p[: b.n_motion],
-        p0[: b.n_motion],
+        f,
+        float(f0[0]),
+        x[: b.n_motion],
+        np.asarray(x0)[: b.n_motion],
         b.spline,
-        dict(stats),
+        stats,
         bad,
         b.swing,
-        p[b.n_motion :].reshape(-1, 6),
+        x[b.n_motion :].reshape(-1, 6),
     )

@@ -13,6 +13,7 @@ interior knot k, axis a (0: x, 1: z).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import casadi as ca
 import numpy as np
@@ -74,13 +75,11 @@ class SwingSpline:
     def basis(self, ts: np.ndarray, n_params: int) -> tuple[np.ndarray, np.ndarray]:
         """(B, c): B p + c = (x, z, x', z', x'', z'') of the swing at each cycle time of ``ts``,
         stacked (6 N x ``n_params``: the whole optimiser's vector, zeros outside this spline's)."""
-        p, t = ca.SX.sym("p", n_params), ca.SX.sym("t")
-        e = self.path(t, p)
-        ed = ca.jacobian(e, t)
-        v = ca.vertcat(e, ed, ca.jacobian(ed, t))
-        f = ca.Function("Bs", [t, p], [ca.jacobian(v, p), v])
-        rows = [f(ti, np.zeros(n_params)) for ti in ts]
-        return np.vstack([np.array(B) for B, _ in rows]), np.concatenate([np.array(c).ravel() for _, c in rows])
+        f = _basis_function(self, n_params)
+        ts = np.asarray(ts, dtype=float).ravel()
+        J, c = f.map(len(ts))(ts[None, :], np.zeros((n_params, 1)))
+        J = np.array(J).T.reshape(len(ts), n_params, 6).transpose(0, 2, 1)
+        return J.reshape(6 * len(ts), n_params), np.array(c).T.ravel()
 
     def fit(self, gait: GaitParameters) -> np.ndarray:
         """Parameters taking the gait's swing splines' values and slopes at the interior knots."""
@@ -91,6 +90,16 @@ class SwingSpline:
                 s = sp[name]
                 p += [float(s(np.array([t]))[0]), float(s(np.array([t]), 1)[0])]
         return np.array(p)
+
+
+@cache
+def _basis_function(spline: SwingSpline, n_params: int) -> ca.Function:
+    """(t, p) -> (vec dE/dp, E), E = the swing's (x, z) and two derivatives: built once per spline."""
+    p, t = ca.SX.sym("p", n_params), ca.SX.sym("t")
+    e = spline.path(t, p)
+    ed = ca.jacobian(e, t)
+    v = ca.vertcat(e, ed, ca.jacobian(ed, t))
+    return ca.Function("Bs", [t, p], [ca.vec(ca.jacobian(v, p)), v])
 
 
 def swing_spline(gait: GaitParameters, interior: int, offset: int) -> SwingSpline:

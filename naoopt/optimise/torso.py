@@ -5,6 +5,7 @@ the next; each sample sees it through :func:`naoopt.gait.local_quadratic` (posit
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import casadi as ca
 import numpy as np
@@ -62,14 +63,11 @@ class TorsoSpline:
     def basis(self, ts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(B, c) with B p + c = (hips, hips', hips'') at each time of ``ts``, stacked (9 N): the torso
         is affine in p (the mirrored last knot adds the step length)."""
-        p = ca.SX.sym("p", self.n_params)
-        t = ca.SX.sym("t")
-        h = self.hips(t, p)
-        hd = ca.jacobian(h, t)
-        e = ca.vertcat(h, hd, ca.jacobian(hd, t))
-        f = ca.Function("B", [t, p], [ca.jacobian(e, p), e])
-        rows = [f(ti, np.zeros(self.n_params)) for ti in ts]
-        return np.vstack([np.array(B) for B, _ in rows]), np.concatenate([np.array(c).ravel() for _, c in rows])
+        f = _basis_function(self)
+        ts = np.asarray(ts, dtype=float).ravel()
+        J, c = f.map(len(ts))(ts[None, :], np.zeros((self.n_params, 1)))
+        J = np.array(J).T.reshape(len(ts), self.n_params, 9).transpose(0, 2, 1)
+        return J.reshape(9 * len(ts), self.n_params), np.array(c).T.ravel()
 
     def fit(self, gait: GaitParameters) -> np.ndarray:
         """Parameters reproducing the gait's torso splines at the knots (their values, and the
@@ -92,6 +90,16 @@ class TorsoSpline:
         rows = np.concatenate([9 * i + np.arange(3) for i in range(len(t))])
         target = np.asarray(hips, dtype=float).ravel() - c[rows]
         return np.linalg.lstsq(B[rows], target, rcond=None)[0]
+
+
+@cache
+def _basis_function(spline: TorsoSpline) -> ca.Function:
+    """(t, p) -> (vec dE/dp, E), E = (hips, hips', hips''): built once per spline."""
+    p, t = ca.SX.sym("p", spline.n_params), ca.SX.sym("t")
+    h = spline.hips(t, p)
+    hd = ca.jacobian(h, t)
+    e = ca.vertcat(h, hd, ca.jacobian(hd, t))
+    return ca.Function("B", [t, p], [ca.vec(ca.jacobian(e, p)), e])
 
 
 def torso_spline(problem: Problem, settings: Settings) -> TorsoSpline:

@@ -1,0 +1,159 @@
+"""The NLP's structure and its numbers: what one solver serves, and what a problem fills in.
+
+The NLP of :mod:`~naoopt.optimise.nlp`'s Builder is, at every sample i of step s,
+
+    l_i = B_i x + c_i,   y_i = kernel_s(l_i, a),   g_i = S_i y_i - o_i,   f = dt sum_i y_i[cost],
+
+plus the linear path rows ``A x + c``. The sparsity patterns of B, S and A, the sample counts and
+the number of variables are the :class:`Layout`: a solver built for a layout takes every problem
+with that layout, its numbers (B, c, a, S, o, A, c, dt: :func:`data`) passed as the NLP's
+parameter vector. Changing the step length, the step time (with the phases in proportion), the
+weights, the limits, the torso's start state or the ground keeps the layout; the sample count,
+the knots, the feet's kind or the double-support phase's samples change it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from ..errors import InputError
+from .kernel import DIRS, N_A, N_L
+from .samples import N_Y, Y
+
+
+def _pattern(M: np.ndarray) -> ca.Sparsity:
+    return ca.DM(ca.sparsify(ca.DM(M))).sparsity()
+
+
+@dataclass(frozen=True)
+class Layout:
+    """The structure of an NLP (see the module docstring); built by :func:`layout`."""
+
+    n_x: int
+    samples: tuple[int, int]
+    basis: tuple[ca.Sparsity, ca.Sparsity]
+    rows: tuple[ca.Sparsity, ca.Sparsity]
+    path: ca.Sparsity
+    #: The rows of the whole problem this NLP holds (indices into step 0's, step 1's and the
+    #: path's rows in turn: :meth:`~naoopt.optimise.nlp.Builder.bounds`; the working set).
+    keep: tuple[int, ...]
+
+    @property
+    def sizes(self) -> list[tuple[str, int]]:
+        """The parameter vector's parts: (name, size), in order."""
+        out: list[tuple[str, int]] = []
+        for s in (0, 1):
+            n = self.samples[s]
+            out += [(f"B{s}", self.basis[s].nnz()), (f"c{s}", N_L * n), (f"S{s}", self.rows[s].nnz())]
+            out += [(f"o{s}", self.rows[s].size1())]
+        return [*out, ("a", N_A), ("A", self.path.nnz()), ("cA", self.path.size1()), ("dt", 1)]
+
+    @property
+    def n_p(self) -> int:
+        """Entries of the parameter vector."""
+        return sum(n for _, n in self.sizes)
+
+    def key(self) -> tuple[object, ...]:
+        """A hashable identity: two problems with equal keys share a solver."""
+        pats = [*self.basis, *self.rows, self.path]
+        return (self.n_x, self.samples, self.keep, *[(p.shape, tuple(p.row()), tuple(p.colind())) for p in pats])
+
+    def split(self, P: ca.MX | ca.DM) -> dict[str, ca.MX | ca.DM]:
+        """The parameter vector's parts by name; B, S and A as matrices with their patterns."""
+        parts, k = {}, 0
+        for name, n in self.sizes:
+            parts[name] = P[k : k + n]
+            k += n
+        for s in (0, 1):
+            parts[f"B{s}"] = _with(self.basis[s], parts[f"B{s}"])
+            parts[f"S{s}"] = _with(self.rows[s], parts[f"S{s}"])
+        parts["A"] = _with(self.path, parts["A"])
+        return parts
+
+
+def _with(sp: ca.Sparsity, nz: ca.MX | ca.DM) -> ca.MX | ca.DM:
+    if isinstance(nz, ca.MX):
+        return ca.MX(sp, nz) if sp.nnz() else ca.MX(sp.size1(), sp.size2())
+    return ca.DM(sp, np.array(nz).ravel()) if sp.nnz() else ca.DM(sp.size1(), sp.size2())
+
+
+def blocks(builder: object, keep: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``keep`` (indices into all rows; None: all) split into step 0's, step 1's and the path's own indices."""
+    b = builder
+    n0, n1 = (b.rows(s).S.shape[0] for s in (0, 1))  # type: ignore[attr-defined]
+    n2 = b.path_rows[0].shape[0]  # type: ignore[attr-defined]
+    k = np.arange(n0 + n1 + n2) if keep is None else np.asarray(keep, dtype=int)
+    return k[k < n0], k[(k >= n0) & (k < n0 + n1)] - n0, k[k >= n0 + n1] - n0 - n1
+
+
+def layout(builder: object, keep: np.ndarray | None = None) -> Layout:
+    """The layout of ``builder``'s NLP (:class:`~naoopt.optimise.nlp.Builder`) holding the rows
+    ``keep`` (indices into all its rows; default all)."""
+    b = builder
+    k0, k1, k2 = blocks(b, keep)
+    basis = tuple(_pattern(b.kernel_basis(s)[0]) for s in (0, 1))  # type: ignore[attr-defined]
+    rows = tuple(ca.DM(b.rows(s).S)[list(k), :].sparsity() for s, k in ((0, k0), (1, k1)))  # type: ignore[attr-defined]
+    samples = tuple(len(b.step_times(s)) for s in (0, 1))  # type: ignore[attr-defined]
+    path = _pattern(b.path_rows[0][k2])  # type: ignore[attr-defined]
+    n = (b.rows(0).S.shape[0], b.rows(1).S.shape[0])  # type: ignore[attr-defined]
+    kept = tuple(int(i) for i in np.concatenate([k0, k1 + n[0], k2 + n[0] + n[1]]))
+    return Layout(b.n_params, samples, basis, rows, path, kept)  # type: ignore[arg-type,attr-defined]
+
+
+def _nonzeros(sp: ca.Sparsity, M: object, what: str) -> np.ndarray:
+    D = ca.DM(M) if not isinstance(M, ca.DM) else M
+    if D.shape != sp.shape:
+        raise InputError(what, f"a {sp.size1()} x {sp.size2()} matrix (the solver's layout)", f"{D.shape}")
+    D = ca.sparsify(D)
+    if not D.sparsity().is_subset(sp):
+        raise InputError(what, "nonzeros within the solver's pattern (the layout changed: build a new solver)", "more")
+    return np.array(ca.project(D, sp).nonzeros(), dtype=float)
+
+
+def data(builder: object, lay: Layout) -> np.ndarray:
+    """The parameter vector of ``builder``'s numbers in layout ``lay`` (raises
+    :class:`~naoopt.errors.InputError` where they do not fit it)."""
+    b = builder
+    if b.n_params != lay.n_x:  # type: ignore[attr-defined]
+        raise InputError("problem", f"{lay.n_x} variables (the solver's layout)", str(b.n_params))  # type: ignore[attr-defined]
+    parts = []
+    k0, k1, k2 = blocks(b, np.array(lay.keep, dtype=int))
+    for s, k in ((0, k0), (1, k1)):
+        B, c = b.kernel_basis(s)  # type: ignore[attr-defined]
+        R = b.rows(s)  # type: ignore[attr-defined]
+        parts += [_nonzeros(lay.basis[s], B, f"basis of step {s}"), c]
+        parts += [_nonzeros(lay.rows[s], ca.DM(R.S)[list(k), :], f"constraint rows of step {s}"), R.offset[k]]
+    A, c = b.path_rows[:2]  # type: ignore[attr-defined]
+    parts += [b.kernel_constants(), _nonzeros(lay.path, A[k2], "path rows"), c[k2], [b.dt]]  # type: ignore[attr-defined]
+    return np.concatenate([np.asarray(p, dtype=float).ravel() for p in parts])
+
+
+def local_states(lay: Layout, parts: dict, x: ca.MX, step: int) -> ca.MX:
+    """The local states of every sample of ``step`` (N_L x n)."""
+    return ca.reshape(ca.mtimes(parts[f"B{step}"], x) + parts[f"c{step}"], N_L, lay.samples[step])
+
+
+def directions(lay: Layout, parts: dict, step: int) -> ca.MX:
+    """The rows of B against which the kernel's Jacobian is taken (:data:`~naoopt.optimise.kernel.DIRS`)."""
+    n = lay.samples[step]
+    idx = [N_L * i + d for i in range(n) for d in DIRS]
+    return parts[f"B{step}"][idx, :]
+
+
+def graph(lay: Layout, sample: tuple[ca.Function, ca.Function], x: ca.MX, P: ca.MX | ca.DM) -> tuple[ca.MX, ca.MX]:
+    """(f, g): the NLP's objective and constraint rows (step 0's, step 1's, the path's) with the
+    per-sample function ``sample[s]`` (the kernel: compiled or CasADi's)."""
+    parts = lay.split(P)
+    n_a = ca.repmat
+    f, g = 0, []
+    for s in (0, 1):
+        n = lay.samples[s]
+        L = local_states(lay, parts, x, s)
+        y = sample[s].map(n)(L, n_a(parts["a"], 1, n))
+        f = f + parts["dt"] * ca.sum2(y[Y["cost"], :])
+        g.append(ca.mtimes(parts[f"S{s}"], ca.reshape(y, N_Y * n, 1)) - parts[f"o{s}"])
+    g.append(ca.mtimes(parts["A"], x) + parts["cA"])
+    return f, ca.vertcat(*g)
