@@ -67,6 +67,17 @@ def _codegen(args: argparse.Namespace) -> int:
     from . import codegen, models
 
     robot = models.load(args.model)
+    if args.nlp:
+        from .optimise import library
+
+        out = Path(args.out) if args.out else library.COMMITTED / robot.name
+        t0 = time.perf_counter()
+        folder = library.generate(robot, out)
+        if not args.no_compile:
+            library.compile_folder(folder)
+        print(f"wrote {folder} (the optimiser's kernel, {'generated' if args.no_compile else 'generated and compiled'} "
+              f"in {time.perf_counter() - t0:.1f} s)")  # fmt: skip
+        return 0
     out = Path(args.out) if args.out else Path("codegen") / robot.name
     flags = tuple(args.flags.split()) if args.flags else codegen.DEFAULT_FLAGS
     t0 = time.perf_counter()
@@ -106,7 +117,7 @@ def _optimise(args: argparse.Namespace) -> int:
     from .results.pipeline import run_optimise, table
 
     summary, target, ok = run_optimise(
-        args.problem, args.out, quiet=args.quiet, jit=args.jit or None, compiled=args.compiled
+        args.problem, args.out, quiet=args.quiet, jit=args.jit or None, evaluator=args.evaluator, verbose=args.verbose
     )
     print(table(summary))
     if not ok:
@@ -143,7 +154,7 @@ def _sweep(args: argparse.Namespace) -> int:
             workers=args.workers,
             scheduler=args.scheduler,
             retry_failed=args.retry_failed,
-            compiled=True if args.compiled else None,
+            compiled=True if args.compiled else False if args.evaluator == "casadi" else None,
             progress=say,
         )
     except KeyboardInterrupt:
@@ -253,6 +264,11 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--out", default=None, help="output folder (default: codegen/<model>/)")
     c.add_argument("--flags", default=None, help="C compiler flags (default: -O2)")
     c.add_argument("--no-compile", action="store_true", help="write the sources only")
+    c.add_argument(
+        "--nlp",
+        action="store_true",
+        help="write the optimiser's per-sample kernel instead (default folder: codegen/nlp/<model>/)",
+    )
     c.set_defaults(func=_codegen)
     a = sub.add_parser("analyse", help="the gait of a problem file: joint motion, torques, ZMP, plots under results/")
     a.add_argument("problem", help="a problem file, e.g. problems/paper_walk.toml")
@@ -261,12 +277,17 @@ def build_parser() -> argparse.ArgumentParser:
     o = sub.add_parser("optimise", help="minimum-torque torso under ZMP limits; compares with the paper's gait")
     o.add_argument("problem", help="a problem file, e.g. problems/paper_walk.toml")
     o.add_argument("--out", default="results", help="parent folder of the results (default: results)")
-    o.add_argument("--quiet", action="store_true", help="no IPOPT iteration log")
+    log = o.add_mutually_exclusive_group()
+    log.add_argument("--quiet", action="store_true", help="no IPOPT log")
+    log.add_argument("--verbose", action="store_true", help="IPOPT's whole log (banner, sizes, statistics)")
     o.add_argument(
-        "--compiled",
-        action="store_true",
-        help="evaluate the exact derivatives as generated C (about 2 minutes of gcc once, then cached; ~10x faster)",
+        "--evaluator",
+        choices=["compiled", "casadi"],
+        default="compiled",
+        help="compiled: the per-model kernel as C (default; compiled once per model, in seconds); "
+        "casadi: CasADi's virtual machine and exact Hessian (the reference, ~10x slower)",
     )
+    o.add_argument("--compiled", action="store_true", help="the default now (kept for scripts): --evaluator compiled")
     o.add_argument("--jit", action="store_true", help="let CasADi compile the whole NLP (impractical: > 10 min)")
     o.set_defaults(func=_optimise)
     sw = sub.add_parser("sweep", help="optimise every point of a sweep file on a Dask cluster (resumable by key)")
@@ -278,7 +299,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     where.add_argument("--scheduler", default=None, help="tcp://HOST:PORT: an existing Dask scheduler instead")
     sw.add_argument("--retry-failed", action="store_true", help="run the points recorded as failed again")
-    sw.add_argument("--compiled", action="store_true", help="compiled derivatives (built once per key, then shared)")
+    sw.add_argument(
+        "--compiled", action="store_true", help="the compiled kernel (the default unless the file says not)"
+    )
+    sw.add_argument("--evaluator", choices=["compiled", "casadi"], default=None, help="override the file's choice")
     sw.set_defaults(func=_sweep)
     ex = sub.add_parser("export", help="gaits for the robot: a C gait library, NAOqi angle lists")
     what = ex.add_subparsers(dest="what", required=True)

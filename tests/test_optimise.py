@@ -372,13 +372,63 @@ def test_verify_counts_undefined_zmp_as_violations(problem, paper_robot):
     assert v["samples_below_margin"] == int(np.sum(~(dense.margins >= s.zmp_margin - 1e-6)))
 
 
-def test_compiled_derivatives_give_the_same_solution(problem, paper_robot):
-    """The hand-assembled exact derivatives from generated C (chain rule through the torso's local
-    position, velocity and acceleration) against CasADi's own AD of the same NLP: same iterates.
-    Compiles the per-sample derivatives once (about 2 minutes of gcc, then cached)."""
-    a = optimise(problem, quiet=True, robot=paper_robot)
-    b = optimise(problem, quiet=True, robot=paper_robot, compiled=True)
-    assert a.success and b.success
-    assert a.iterations == b.iterations
-    assert abs(a.objective - b.objective) <= 1e-9 * a.objective
-    assert np.max(np.abs(a.params - b.params)) < 1e-8
+def test_the_two_evaluators_reach_one_optimum_with_one_compiled_library(folder, paper_robot, monkeypatch):
+    """The default (compiled kernel, chain-rule derivatives, Gauss-Newton Hessian) against CasADi's
+    virtual machine with its exact Hessian, on two problems that differ in gait (step length and
+    time, solved from the constraints) and weights: the same optimum (cost to 1e-6 relative, torso
+    to 1e-5), and no compilation for the second problem (one library per model)."""
+    import subprocess
+
+    from naoopt.optimise import library
+
+    first = load_problem(known.write_problem(folder, "ev_a", known.problem_variant("paper_walk", 50, {"tol": 1e-9})))
+    text = known.problem_variant("paper_walk", 50, {"tol": 1e-9}, weights={"LHipRoll": 2.0, "RKneePitch": 0.5})
+    text = text.replace('source = "published"', 'source = "constraints"\nstep_length = 0.055\nstep_time = 0.52\n'
+                        "t2 = 0.104\nt3 = 0.26")  # fmt: skip
+    second = load_problem(known.write_problem(folder, "ev_b", text))
+    assert second.gait.step_length == 0.055 and second.optimise["weights"]["LHipRoll"] == 2.0
+    optimise(first, quiet=True, robot=paper_robot)  # compiles the model's library if it is not cached
+    calls = []
+    real = subprocess.run
+    monkeypatch.setattr(library.subprocess, "run", lambda *a, **k: calls.append(a) or real(*a, **k))
+    for p in (first, second):
+        c = optimise(p, quiet=True, robot=paper_robot)
+        v = optimise(p, quiet=True, robot=paper_robot, evaluator="casadi")
+        assert c.success and v.success
+        assert c.stats["evaluator"] == "compiled" and v.stats["evaluator"] == "casadi"
+        assert c.objective == pytest.approx(v.objective, rel=1e-6)
+        assert np.max(np.abs(c.params - v.params)) < 1e-5
+    assert calls == [], "the second problem compiled something"
+
+
+def test_the_working_set_reaches_the_full_problems_optimum(problem, paper_robot, monkeypatch):
+    """With a coarse first grid (every third sample) the working set needs more than one round,
+    and still ends at the optimum of the NLP holding every row."""
+    from naoopt.optimise import working_set
+
+    full = optimise(problem, quiet=True, robot=paper_robot, working_set=False)
+    assert full.success and full.stats["rounds"][0]["rows"] == full.stats["rows"]
+    monkeypatch.setattr(working_set, "SPACING", 0.05)
+    ws = optimise(problem, quiet=True, robot=paper_robot)
+    rounds = ws.stats["rounds"]
+    assert ws.success and len(rounds) >= 2 and rounds[0]["rows"] < 0.6 * ws.stats["rows"]
+    assert rounds[-1]["added"] == 0 and ws.grid_violations == []  # every row of the full problem holds
+    assert ws.objective == pytest.approx(full.objective, rel=1e-6)
+    assert np.max(np.abs(ws.params - full.params)) < 1e-5
+
+
+def test_ipopt_log_keeps_the_iteration_lines_only(problem, paper_robot, capsys):
+    optimise(problem, robot=paper_robot)
+    out = capsys.readouterr().out
+    assert "iter    objective" in out and "\n   1  " in out
+    assert "This is Ipopt" not in out and "Number of Iterations" not in out and "EXIT" not in out
+    optimise(problem, robot=paper_robot, verbose=True)
+    out = capsys.readouterr().out
+    assert "Number of Iterations" in out and "EXIT: Optimal Solution Found" in out
+
+
+def test_an_unknown_evaluator_is_refused(problem):
+    with pytest.raises(InputError, match="evaluator"):
+        optimise(problem, evaluator="jit")
+    with pytest.raises(InputError, match="compiled"):
+        optimise(problem, evaluator="casadi", compiled=True)

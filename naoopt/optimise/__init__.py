@@ -2,19 +2,25 @@
 and the dense verification of a solution.
 
 Modules, in the order data flows: :mod:`~naoopt.optimise.settings` (the ``[optimise]`` table) ->
-:mod:`~naoopt.optimise.torso` (the Hermite torso) -> :mod:`~naoopt.optimise.nlp` (the NLP as
-CasADi expressions) and :mod:`~naoopt.optimise.compiled` (its per-sample derivatives as C) ->
-:mod:`~naoopt.optimise.solve` (IPOPT) -> :mod:`~naoopt.optimise.result`, whose re-check is
-:mod:`~naoopt.optimise.verify`.
+:mod:`~naoopt.optimise.torso` and :mod:`~naoopt.optimise.swing` (the Hermite torso and swing) ->
+:mod:`~naoopt.optimise.kernel` (the per-sample function of a model, shared by every problem) and
+:mod:`~naoopt.optimise.library` (it as compiled C, one library per model) ->
+:mod:`~naoopt.optimise.samples` (its outputs and the constraint rows on them) ->
+:mod:`~naoopt.optimise.nlp` (a problem's numbers) -> :mod:`~naoopt.optimise.layout` (the NLP's
+structure and parameters) and :mod:`~naoopt.optimise.compiled` (its chain-rule derivatives) ->
+:mod:`~naoopt.optimise.working_set` (which rows a solve holds) -> :mod:`~naoopt.optimise.solve`
+(IPOPT) and :mod:`~naoopt.optimise.planner` (warm re-planning) -> :mod:`~naoopt.optimise.result`,
+whose re-check is :mod:`~naoopt.optimise.verify`.
 """
 
 from __future__ import annotations
 
 from ..gait import SUPPORTS, local_quadratic
 from .nlp import Builder
+from .planner import Planner
 from .result import Result
 from .settings import OPTIONS, Settings
-from .solve import optimise
+from .solve import EVALUATORS, optimise
 from .swing import SwingSpline
 from .torso import TorsoSpline, torso_spline
 from .verify import VERIFY_FACTOR, dense_failures, verify
@@ -24,6 +30,8 @@ __all__ = [
     "SUPPORTS",
     "VERIFY_FACTOR",
     "Builder",
+    "EVALUATORS",
+    "Planner",
     "Result",
     "Settings",
     "SwingSpline",

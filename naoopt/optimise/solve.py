@@ -283,8 +283,9 @@ def solve(
     stats["t_wall_total"] = wall
     stats["rounds"] = rounds
     stats["rows"] = int(len(lbg))
+    stats["evaluator"] = evaluator
     stats["t_build"] = t_setup
-    stats["lam_g"], stats["lam_x"], stats["keep"] = lam_g, lam_x, np.asarray(keep)
+    stats["lam_g"], stats["lam_x"], stats["keep"], stats["x"] = lam_g, lam_x, np.asarray(keep), x
     bad = [
         {"constraint": labels[i][0], "t": float(labels[i][1]), "by": float(viol[i])}
         for i in np.flatnonzero(~(viol <= tol))

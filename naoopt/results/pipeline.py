@@ -115,14 +115,28 @@ def violated(result: Result) -> list[dict[str, object]]:
 
 
 def run_optimise(
-    problem_path: object, out: object, quiet: bool = False, jit: bool | None = None, compiled: bool = False
+    problem_path: object,
+    out: object,
+    quiet: bool = False,
+    jit: bool | None = None,
+    compiled: bool | None = None,
+    evaluator: str | None = None,
+    verbose: bool = False,
 ) -> tuple[dict, Path, bool]:
     """``naoopt optimise``: returns (summary, folder written, success)."""
-    return optimise_problem(load_problem(problem_path), out, quiet=quiet, jit=jit, compiled=compiled)
+    return optimise_problem(
+        load_problem(problem_path), out, quiet=quiet, jit=jit, compiled=compiled, evaluator=evaluator, verbose=verbose
+    )
 
 
 def optimise_problem(
-    problem: Problem, out: object, quiet: bool = False, jit: bool | None = None, compiled: bool = False
+    problem: Problem,
+    out: object,
+    quiet: bool = False,
+    jit: bool | None = None,
+    compiled: bool | None = None,
+    evaluator: str | None = None,
+    verbose: bool = False,
 ) -> tuple[dict, Path, bool]:
     """What ``naoopt optimise`` does, for a problem already read (e.g. a sweep's point): writes
     ``out/<problem.name>/`` (or ``<name>.failed/``) and returns (summary, folder written, success)."""
@@ -132,7 +146,14 @@ def optimise_problem(
     previews = _previews(problem, robot, settings)
     start = previews.get("preview_multibody", previews.get("preview"))
     result = optimise(
-        problem, quiet=quiet, jit=jit, robot=robot, compiled=compiled, preview=start[0] if start else None
+        problem,
+        quiet=quiet,
+        jit=jit,
+        robot=robot,
+        compiled=compiled,
+        preview=start[0] if start else None,
+        evaluator=evaluator,
+        verbose=verbose,
     )
     opt = analysis.analyse(
         problem, robot, check=False, weights=settings.weights, limits=settings.torque_limits, **result.motion()
@@ -151,6 +172,9 @@ def optimise_problem(
         "start": settings.start,
         "start_objective": result.initial_objective,
         "timings": result.timings(),
+        "evaluator": result.stats.get("evaluator"),
+        "rows": result.stats.get("rows"),
+        "working_set": result.stats.get("rounds"),
         "torso_knots": list(result.spline.knots),
         "torso_parameters": list(result.params),
     }

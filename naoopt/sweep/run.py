@@ -4,7 +4,7 @@ The sweep file is read and every point built and checked first (nothing runs or 
 the file is malformed). Points whose folder holds their key are skipped (solved, or failed unless
 ``retry_failed``); the others are sent to the cluster, and each result is written (atomically)
 as it comes back, with ``sweep.csv`` rewritten (atomically) after it, so an interrupted sweep
-resumes where it stopped. With compiled derivatives, each distinct library is built once, as a
+resumes where it stopped. With the compiled kernel (the default), its library is built once per model, as a
 task of its own, before the points that need it, and sent to their workers.
 """
 
@@ -20,9 +20,6 @@ from pathlib import Path
 
 from .. import models
 from .._files import atomic_folder
-from ..codegen import cache_dir
-from ..optimise import Builder, Settings
-from ..optimise import compiled as compiled_nlp
 from . import plots
 from .cluster import Connection, connect
 from .spec import Point, Sweep, load_sweep
@@ -153,14 +150,8 @@ def _prepare(sweep: Sweep, folder: Path, rows: list[dict[str, object]]) -> None:
 
 
 def _compiled_keys(points: list[Point]) -> dict[str, str]:
-    """Each point's compiled-library key (the hip height and the limits share one; the gait does not)."""
-    robots: dict[str, models.Robot] = {}
-    keys = {}
-    for p in points:
-        robot = robots.setdefault(p.problem.model, models.load(p.problem.model))
-        b = Builder(p.problem, robot, Settings.from_table(p.problem.optimise, robot))
-        keys[p.name] = compiled_nlp.cache_key(b)
-    return keys
+    """Each point's compiled library (one per model: every gait, weight and limit shares it)."""
+    return {p.name: models.load(p.problem.model).name for p in points}
 
 
 def _run(
@@ -182,10 +173,9 @@ def _run(
     keys = _compiled_keys(todo) if use_compiled else {}
     if use_compiled:
         firsts = {k: next(p for p in todo if keys[p.name] == k) for k in dict.fromkeys(keys.values())}
-        cached = sum(cache_dir().joinpath(f"nlp-{k}.so").exists() for k in firsts)
         progress(
-            f"compiled derivatives: {len(firsts)} librar{'ies' if len(firsts) > 1 else 'y'} ({cached} cached), "
-            "each built once before its points (gcc: ~1-2 min each) and sent to their workers"
+            f"compiled kernel: {len(firsts)} librar{'ies' if len(firsts) > 1 else 'y'} (one per model), "
+            "built once (or taken from the cache) and sent to the workers"
         )
         for k, p in firsts.items():
             libraries[k] = client.submit(build_library, p.problem, key=f"naoopt-build-{k}-{token}", pure=False)

@@ -3,7 +3,7 @@
 Example (``problems/library_v5.toml``)::
 
     base = "library_base_v5.toml"      # the base problem file, relative to this file
-    compiled = false                   # optional: compiled derivatives, built once per key, shared
+    compiled = true                    # optional: the compiled kernel (default); false: CasADi's evaluator
 
     [grid]                             # the points are the product of the axes, in this order
     "gait.step_length" = [0.03, 0.05, 0.07]
@@ -87,7 +87,8 @@ class Sweep:
         axes: The keys that vary from point to point, in the file's order.
         grid: Each grid axis's values (empty for a list of points).
         derived: Keys computed from each point's values (key -> expression).
-        compiled: Whether the points are solved with compiled derivatives.
+        compiled: Whether the points are solved with the compiled kernel (the default evaluator),
+            else with CasADi's (``evaluator="casadi"``).
         points: The points, in order (the grid's last axis varying fastest).
     """
 
@@ -156,7 +157,7 @@ def load_sweep(path: object, out: object = "results") -> Sweep:
     base_data = tomllib.loads(base.read_text())
     if base_data.get("model") not in (None, *models.BUILTIN) and isinstance(base_data.get("model"), str):
         base_data["model"] = str((base.parent / base_data["model"]).resolve())  # the point files live elsewhere
-    compiled = data.get("compiled", False)
+    compiled = data.get("compiled", True)
     if not isinstance(compiled, bool):
         raise SweepFileError(p, "compiled", "true or false", repr(compiled))
     if ("grid" in data) == ("points" in data):

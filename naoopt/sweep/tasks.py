@@ -37,13 +37,12 @@ def worker_info() -> dict[str, str]:
 
 
 def build_library(problem: Problem) -> tuple[str, bytes]:
-    """The compiled derivatives of a problem's key, built (or taken from the cache): (file name, bytes)."""
-    from ..optimise import Builder
-    from ..optimise import compiled as compiled_nlp
+    """The compiled kernel of a problem's model (one per model: :mod:`naoopt.optimise.library`),
+    built or taken from the cache: (file name, bytes)."""
+    from .. import models
+    from ..optimise import library
 
-    b = Builder(problem)
-    path = compiled_nlp.library_path(b)  # the key once: the build takes minutes
-    compiled_nlp.library(b, path)
+    path = library.compile_folder(library.sources(models.load(problem.model)))
     return path.name, path.read_bytes()
 
 
@@ -64,7 +63,7 @@ def install_library(library: tuple[str, bytes] | None) -> None:
     os.replace(tmp, target)
 
 
-def solve_point(problem: Problem, compiled: bool = False, library: tuple[str, bytes] | None = None) -> dict:
+def solve_point(problem: Problem, compiled: bool | None = None, library: tuple[str, bytes] | None = None) -> dict:
     """Solve one point as ``naoopt optimise`` does; returns its folder's files and how it went.
 
     Returns a dict: ``ok``, ``folder`` (``<name>`` or ``<name>.failed``), ``files`` (relative path
