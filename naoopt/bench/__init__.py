@@ -152,50 +152,122 @@ def bench_dynamics(robots: list[Robot], support: str = "r_sole", n: int = 200) -
     return "\n".join(lines)
 
 
-def bench_optimise(problem_path: str, sizes: tuple[int, ...] = (25, 50, 100, 200, 400), n_variants: int = 100) -> str:
+def bench_optimise(
+    problem_path: str,
+    sizes: tuple[int, ...] = (25, 50, 100, 200, 400),
+    n_variants: int = 100,
+    replans: int = 20,
+) -> str:
     """The optimiser side by side in one run.
 
-    First, at ``n_variants`` samples, the problem without the executable-gait constraints (no
-    speed limits, no hip-height range: the NLP before them), with the file's constraints, and with
-    free feet, each with CasADi's MX evaluator and with compiled per-sample derivatives
-    (:mod:`naoopt.optimise.compiled`; its one-off gcc time is in the first 'build'). Then the
-    growth with the sample count: MX, expanded to SX, and compiled."""
+    1. At ``n_variants`` samples: CasADi's evaluator (exact Hessian by AD), the compiled kernel
+       holding every row, and the default (compiled, working set).
+    2. Growth with the sample count (the default).
+    3. Solver alternatives on the same NLP (the compiled kernel, every row): IPOPT with MUMPS, with
+       MUMPS unscaled, with SPRAL, and CasADi's ``sqpmethod`` with qpOASES.
+    4. Re-planning (:class:`~naoopt.optimise.Planner`) at ``n_variants`` samples: ``replans``
+       step-length changes of +-1 cm (alternating), warm-started; the median time of the whole call.
+    """
     from dataclasses import replace
 
     from ..gait import load_problem
     from ..models import load
-    from ..optimise import Settings, optimise
+    from ..optimise import Builder, Planner, optimise
+    from ..optimise.solve import solver
 
     base = load_problem(problem_path)
     robot = load(base.model)
-    settings = Settings.from_table(base.optimise, robot)
-    variants = {
-        "without speed/hip limits": replace(settings, velocity_limits=(np.inf,) * 12, hip_height=None, feet="fixed"),
-        "with the file's limits": replace(settings, feet="fixed"),
-        "limits and free feet": replace(settings, feet="free"),
-    }
-    lines = [f"optimise benchmark: {base.name}; times per solve (s); per iteration: function evaluations | IPOPT"]
+    lines = [f"optimise benchmark: {base.name} on {robot.name}; per iteration: function evaluations | IPOPT (ms)"]
 
     def line(label: str, r: object) -> str:
         tm, it = r.timings(), max(1, r.iterations)  # type: ignore[attr-defined]
+        rows = r.stats.get("rounds", [{}])  # type: ignore[attr-defined]
+        held = "/".join(str(x.get("rows", "?")) for x in rows)
         return (
-            f"  {label}: {r.status}, {r.iterations:3d} it, build {r.stats['t_build']:6.2f} s, "  # type: ignore[attr-defined]
-            f"solve {r.wall_time:6.2f} s, per iteration {tm['function_evaluations'] / it * 1e3:7.1f} ms | "  # type: ignore[attr-defined]
-            f"{tm['solver_and_linear_algebra'] / it * 1e3:6.1f} ms; "
-            f"Hessian {float(r.stats.get('t_wall_nlp_hess_l', 0)) / it * 1e3:7.1f} ms/it; "  # type: ignore[attr-defined]
-            f"objective {r.objective:.5f}"  # type: ignore[attr-defined]
+            f"  {label}: {r.status}, {r.iterations:3d} it, setup {r.stats['t_build']:5.2f} s, "  # type: ignore[attr-defined]
+            f"solve {r.wall_time:6.3f} s, per iteration {tm['function_evaluations'] / it * 1e3:6.1f} | "  # type: ignore[attr-defined]
+            f"{tm['solver_and_linear_algebra'] / it * 1e3:6.1f}; rows held {held} of {r.stats.get('rows')}; "  # type: ignore[attr-defined]
+            f"objective {r.objective:.7f}"  # type: ignore[attr-defined]
         )
 
     problem = replace(base, samples=n_variants)
-    for name, s in variants.items():
-        for mode in ("MX (mapped)", "compiled C "):
-            r = optimise(problem, quiet=True, robot=robot, compiled=mode.startswith("compiled"), settings=s)
-            lines.append(line(f"{n_variants:4d} samples, {name:25s}, {mode}", r))
+    lines.append(f"1. evaluators at {n_variants} samples")
+    for label, kw in (
+        ("casadi (VM, exact Hessian) ", {"evaluator": "casadi", "working_set": False}),
+        ("compiled, every row        ", {"working_set": False}),
+        ("compiled, working set (dflt)", {}),
+    ):
+        r = optimise(problem, quiet=True, robot=robot, **kw)  # type: ignore[arg-type]
+        lines.append(line(label, r))
+    lines.append("2. growth (the default)")
     for n in sizes:
-        problem = replace(base, samples=n)
-        for mode in ("MX (mapped)  ", "SX (expanded)", "compiled C   "):
-            r = optimise(
-                problem, quiet=True, robot=robot, expand=mode.startswith("SX"), compiled=mode.startswith("compiled")
-            )
-            lines.append(line(f"{n:4d} samples, {mode}", r))
+        r = optimise(replace(base, samples=n), quiet=True, robot=robot)
+        lines.append(line(f"{n:4d} samples", r))
+    lines.append(f"3. solvers on the same NLP ({n_variants} samples, compiled, every row)")
+    b = Builder(problem, robot)
+    x0 = b.start()
+    for label, opts in (
+        ("ipopt + MUMPS          ", {}),
+        ("ipopt + MUMPS unscaled ", {"mumps_permuting_scaling": 0, "mumps_scaling": 0}),
+        ("ipopt + SPRAL          ", {"linear_solver": "spral"}),
+    ):
+        S = solver(b.layout, robot, b.settings, "compiled", True, options=opts)
+        t0 = time.perf_counter()
+        sol = S(x0=x0, p=b.data(), lbg=b.bounds()[0], ubg=b.bounds()[1])
+        st = S.stats()
+        lines.append(
+            f"  {label}: {st['return_status']}, {st['iter_count']:3d} it, solve {time.perf_counter() - t0:6.3f} s, "
+            f"objective {float(sol['f']):.7f}"
+        )
+    try:
+        lines.append("  " + _sqp(b, robot, x0))
+    except Exception as exc:  # a solver CasADi ships but that does not take this NLP: reported, not fatal
+        lines.append(f"  sqpmethod + qpOASES   : failed: {str(exc).splitlines()[0][:160]}")
+    lines.append(f"4. re-planning at {n_variants} samples: {replans} step-length changes of +-1 cm, warm-started")
+    t0 = time.perf_counter()
+    planner = Planner(problem, robot)
+    first = time.perf_counter() - t0
+    L0 = planner.problem.gait.step_length
+    times, its, solves, ok = [], [], [], 0
+    for k in range(replans):
+        r = planner.replan(step_length=L0 + (0.01 if k % 2 == 0 else -0.01))
+        times.append(r.stats["t_replan"])
+        solves.append(r.wall_time)
+        its.append(r.iterations)
+        ok += r.success and not r.grid_violations
+    cold = optimise(planner.problem, quiet=True, robot=robot)
+    lines += [
+        f"  first plan (cold, solver built): {first:.2f} s",
+        f"  re-plan: median {statistics.median(times) * 1e3:.1f} ms "
+        f"(of which IPOPT {statistics.median(solves) * 1e3:.1f} ms), median {statistics.median(its):.0f} "
+        f"iterations (min {min(its)}, max {max(its)}); {ok}/{replans} verified",
+        f"  last re-plan against a cold solve: objective {planner.result.objective:.7f} vs {cold.objective:.7f} "
+        f"({cold.iterations} iterations, {cold.wall_time:.3f} s)",
+    ]
     return "\n".join(lines)
+
+
+def _sqp(b: object, robot: Robot, x0: np.ndarray) -> str:
+    """CasADi's sqpmethod with qpOASES on the compiled NLP (every row)."""
+    import casadi as ca
+
+    from ..optimise import library
+    from ..optimise.compiled import derivatives
+    from ..optimise.layout import graph
+
+    lay = b.layout  # type: ignore[attr-defined]
+    x, P = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", lay.n_p)
+    fns = library.functions(robot)
+    f, g = graph(lay, (fns["nlp_y0"], fns["nlp_y1"]), x, P)
+    opts = {**derivatives(lay, fns, g.shape[0]), "qpsol": "qpoases", "print_time": False, "print_header": False,
+            "print_iteration": False, "qpsol_options": {"printLevel": "none", "error_on_fail": False},
+            "max_iter": 100, "calc_lam_p": False, "calc_lam_x": False}  # fmt: skip
+    S = ca.nlpsol("sqp", "sqpmethod", {"x": x, "p": P, "f": f, "g": g}, opts)
+    lbg, ubg, _ = b.bounds()  # type: ignore[attr-defined]
+    t0 = time.perf_counter()
+    sol = S(x0=x0, p=b.data(), lbg=lbg, ubg=ubg)  # type: ignore[attr-defined]
+    st = S.stats()
+    return (
+        f"sqpmethod + qpOASES   : {st['return_status']}, {st['iter_count']:3d} it, solve "
+        f"{time.perf_counter() - t0:6.3f} s, objective {float(sol['f']):.7f}"
+    )
