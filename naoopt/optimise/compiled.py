@@ -73,3 +73,37 @@ def derivatives(lay: Layout, fns: dict[str, ca.Function], n_g: int) -> dict[str,
             ["triu_hess_gamma_x_x"],
         ),
     }
+
+
+def step_function(lay: Layout, fns: dict[str, ca.Function]) -> tuple[ca.Function, ca.Sparsity, ca.Sparsity]:
+    """(x, p) -> (f, grad f, g, nonzeros of J_g, nonzeros of the upper Gauss-Newton Hessian) in one
+    call, the kernel's Jacobian evaluated once (the SQP's iteration, :mod:`~naoopt.optimise.sqp`),
+    with the patterns of J_g and of H."""
+    x, P = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", lay.n_p)
+    parts = lay.split(P)
+    dt = parts["dt"]
+    f, grad, g, jac, hess = 0, 0, [], [], 0
+    for s in (0, 1):
+        n = lay.samples[s]
+        L = local_states(lay, parts, x, s)
+        A = ca.repmat(parts["a"], 1, n)
+        Bd = directions(lay, parts, s)
+        y, J = fns[f"nlp_j{s}"].map(n)(L, A)
+        f = f + dt * ca.sum2(y[y.shape[0] - 1, :])
+        dc = J[J.shape[0] - 1, :]  # the cost's row of the Jacobian
+        grad = grad + dt * ca.mtimes(Bd.T, ca.reshape(dc, N_D * n, 1))
+        S = parts[f"S{s}"]
+        g.append(ca.mtimes(S, ca.reshape(y, y.shape[0] * n, 1)) - parts[f"o{s}"])
+        jac.append(ca.mtimes(ca.mtimes(S, _blocks(J, n)), Bd))
+        H = fns["nlp_gn"].map(n)(J, y, A)
+        hess = hess + ca.mtimes(ca.mtimes(Bd.T, _blocks(H, n)), Bd)
+    g.append(ca.mtimes(parts["A"], x) + parts["cA"])
+    jac.append(parts["A"])
+    Jg, Hl = ca.vertcat(*jac), ca.triu(dt * hess)
+    return (
+        ca.Function(
+            "sqp_step", [x, P], [f, grad, ca.vertcat(*g), Jg.nz[:], Hl.nz[:]], ["x", "p"], ["f", "grad", "g", "J", "H"]
+        ),
+        Jg.sparsity(),
+        Hl.sparsity(),
+    )

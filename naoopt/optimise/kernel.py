@@ -16,7 +16,7 @@ step length and time, feet, torso knots, limits and support polygons are all out
 (in ``l``'s affine map and in the constraint rows), so one compiled library per model serves every
 problem (:mod:`~naoopt.optimise.library`).
 
-Outputs ``y``: :data:`naoopt.optimise.samples.Y_LAYOUT`. The Jacobian is taken with respect to
+Outputs ``y``: :data:`Y_LAYOUT`. The Jacobian is taken with respect to
 the entries of ``l`` that can be variables (:data:`DIRS`: the torso's 9, the swing sole's x and z
 with their rates, the wrench). The cost's Gauss-Newton block (:func:`gauss_newton`) uses that
 Jacobian only: the optimiser's Hessian needs no second derivatives of the dynamics.
@@ -34,8 +34,24 @@ from ..dynamics.rnea import rnea
 from ..errors import InputError
 from ..kinematics import inverse, inverse_coupled
 from ..models import Robot
-from .samples import N_Y, Y
 
+#: The per-sample outputs y: (name, size), in order.
+Y_LAYOUT = (
+    ("zmp", 2),
+    ("q", 12),
+    ("qd", 12),
+    ("tau", 12),
+    ("reach", 2),
+    ("fz", 1),
+    ("hip_z", 1),
+    ("swing_z", 1),
+    ("wrench", 6),
+    ("w", 6),
+    ("cost", 1),
+)
+N_Y = sum(n for _, n in Y_LAYOUT)
+#: Index of the first entry of each output in y.
+Y = {name: sum(n for _, n in Y_LAYOUT[:k]) for k, (name, _) in enumerate(Y_LAYOUT)}
 #: The local state l: (name, size), in order (all in the stance sole's frame, SI units).
 L_LAYOUT = (("torso", 9), ("swing", 9), ("wrench", 6))
 N_L = sum(n for _, n in L_LAYOUT)

@@ -14,18 +14,39 @@ the knots, the feet's kind or the double-support phase's samples change it.
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass
+from functools import cached_property
 
 import casadi as ca
 import numpy as np
+import scipy.sparse as sps
 
 from ..errors import InputError
 from .kernel import DIRS, N_A, N_L
 from .samples import N_Y, Y
 
 
-def _pattern(M: np.ndarray) -> ca.Sparsity:
-    return ca.DM(ca.sparsify(ca.DM(M))).sparsity()
+def _csc(M: object) -> sps.csc_matrix:
+    """``M`` (numpy, scipy or CasADi DM) as a scipy CSC matrix of its nonzero entries, sorted."""
+    if isinstance(M, ca.DM):
+        sp = M.sparsity()
+        M = sps.csc_matrix((np.array(M.nonzeros()), np.array(sp.row()), np.array(sp.colind())), shape=M.shape)
+    C = sps.csc_matrix(M)
+    C.eliminate_zeros()
+    C.sort_indices()
+    return C
+
+
+def _pattern(M: object) -> ca.Sparsity:
+    C = _csc(M)
+    return ca.Sparsity(C.shape[0], C.shape[1], C.indptr.astype(np.int64).tolist(), C.indices.astype(np.int64).tolist())
+
+
+def _linear(sp: ca.Sparsity) -> np.ndarray:
+    """The column-major linear index of each nonzero of ``sp`` (increasing)."""
+    col = np.repeat(np.arange(sp.size2()), np.diff(np.array(sp.colind())))
+    return col * sp.size1() + np.array(sp.row(), dtype=np.int64)
 
 
 @dataclass(frozen=True)
@@ -57,9 +78,17 @@ class Layout:
         return sum(n for _, n in self.sizes)
 
     def key(self) -> tuple[object, ...]:
-        """A hashable identity: two problems with equal keys share a solver."""
-        pats = [*self.basis, *self.rows, self.path]
-        return (self.n_x, self.samples, self.keep, *[(p.shape, tuple(p.row()), tuple(p.colind())) for p in pats])
+        """A hashable identity: two problems with equal keys share a solver (computed once)."""
+        return self._key
+
+    @cached_property
+    def _key(self) -> tuple[object, ...]:
+        h = hashlib.sha256(np.asarray(self.keep, dtype=np.int64).tobytes())
+        for p in (*self.basis, *self.rows, self.path):
+            h.update(repr(p.shape).encode())
+            h.update(np.asarray(p.row(), dtype=np.int64).tobytes())
+            h.update(np.asarray(p.colind(), dtype=np.int64).tobytes())
+        return (self.n_x, self.samples, len(self.keep), h.hexdigest())
 
     def split(self, P: ca.MX | ca.DM) -> dict[str, ca.MX | ca.DM]:
         """The parameter vector's parts by name; B, S and A as matrices with their patterns."""
@@ -95,7 +124,7 @@ def layout(builder: object, keep: np.ndarray | None = None) -> Layout:
     b = builder
     k0, k1, k2 = blocks(b, keep)
     basis = tuple(_pattern(b.kernel_basis(s)[0]) for s in (0, 1))  # type: ignore[attr-defined]
-    rows = tuple(ca.DM(b.rows(s).S)[list(k), :].sparsity() for s, k in ((0, k0), (1, k1)))  # type: ignore[attr-defined]
+    rows = tuple(_pattern(b.rows_csr(s)[k]) for s, k in ((0, k0), (1, k1)))  # type: ignore[attr-defined]
     samples = tuple(len(b.step_times(s)) for s in (0, 1))  # type: ignore[attr-defined]
     path = _pattern(b.path_rows[0][k2])  # type: ignore[attr-defined]
     n = (b.rows(0).S.shape[0], b.rows(1).S.shape[0])  # type: ignore[attr-defined]
@@ -103,14 +132,35 @@ def layout(builder: object, keep: np.ndarray | None = None) -> Layout:
     return Layout(b.n_params, samples, basis, rows, path, kept)  # type: ignore[arg-type,attr-defined]
 
 
+_LINEAR: dict[int, tuple[ca.Sparsity, np.ndarray]] = {}
+
+
 def _nonzeros(sp: ca.Sparsity, M: object, what: str) -> np.ndarray:
-    D = ca.DM(M) if not isinstance(M, ca.DM) else M
-    if D.shape != sp.shape:
-        raise InputError(what, f"a {sp.size1()} x {sp.size2()} matrix (the solver's layout)", f"{D.shape}")
-    D = ca.sparsify(D)
-    if not D.sparsity().is_subset(sp):
+    """The entries of ``M`` at the nonzeros of ``sp`` (raises where ``M`` has others)."""
+    cached = _LINEAR.get(id(sp))
+    if cached is None or cached[0] is not sp:
+        cached = _LINEAR[id(sp)] = (sp, _linear(sp))
+    lin = cached[1]
+    if isinstance(M, np.ndarray):  # dense: pick the pattern's entries, count the others
+        if M.shape != sp.shape:
+            raise InputError(what, f"a {sp.size1()} x {sp.size2()} matrix (the solver's layout)", f"{M.shape}")
+        out = M.ravel(order="F")[lin]
+        if np.count_nonzero(M) != np.count_nonzero(out):
+            raise InputError(
+                what, "nonzeros within the solver's pattern (the layout changed: build a new solver)", "more"
+            )
+        return out
+    C = _csc(M)
+    if C.shape != sp.shape:
+        raise InputError(what, f"a {sp.size1()} x {sp.size2()} matrix (the solver's layout)", f"{C.shape}")
+    col = np.repeat(np.arange(C.shape[1]), np.diff(C.indptr))
+    mine = col * C.shape[0] + C.indices
+    pos = np.searchsorted(lin, mine)
+    if mine.size and (pos.max() >= lin.size or np.any(lin[np.minimum(pos, lin.size - 1)] != mine)):
         raise InputError(what, "nonzeros within the solver's pattern (the layout changed: build a new solver)", "more")
-    return np.array(ca.project(D, sp).nonzeros(), dtype=float)
+    out = np.zeros(lin.size)
+    out[pos] = C.data
+    return out
 
 
 def data(builder: object, lay: Layout) -> np.ndarray:
@@ -125,7 +175,7 @@ def data(builder: object, lay: Layout) -> np.ndarray:
         B, c = b.kernel_basis(s)  # type: ignore[attr-defined]
         R = b.rows(s)  # type: ignore[attr-defined]
         parts += [_nonzeros(lay.basis[s], B, f"basis of step {s}"), c]
-        parts += [_nonzeros(lay.rows[s], ca.DM(R.S)[list(k), :], f"constraint rows of step {s}"), R.offset[k]]
+        parts += [_nonzeros(lay.rows[s], b.rows_csr(s)[k], f"constraint rows of step {s}"), R.offset[k]]  # type: ignore[attr-defined]
     A, c = b.path_rows[:2]  # type: ignore[attr-defined]
     parts += [b.kernel_constants(), _nonzeros(lay.path, A[k2], "path rows"), c[k2], [b.dt]]  # type: ignore[attr-defined]
     return np.concatenate([np.asarray(p, dtype=float).ravel() for p in parts])

@@ -36,7 +36,6 @@ FLAGS = ("-O1",)
 #: The package files the kernel's code is generated from (a change makes committed sources stale).
 GENERATOR_FILES = (
     "optimise/kernel.py",
-    "optimise/samples.py",
     "dynamics/rnea.py",
     "dynamics/contact.py",
     "kinematics/inverse.py",

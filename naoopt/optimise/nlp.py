@@ -23,9 +23,10 @@ from functools import cached_property
 
 import casadi as ca
 import numpy as np
+import scipy.sparse as sps
 
 from .. import models
-from ..gait import Problem, analyse, double_support, halfplanes, support_polygon, world_trajectories
+from ..gait import EPS, Problem, analyse, double_support, halfplanes, support_polygon
 from ..models import Robot
 from . import kernel, library
 from .kernel import N_L
@@ -54,6 +55,7 @@ class Builder:
         self._rows: dict[int, Rows] = {}
         self._feet_cache: dict[int, np.ndarray] = {}
         self._basis_cache: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._rows_csr: dict[int, sps.csr_matrix] = {}
         #: Double support split: the other sole's wrench is a variable at each double-support sample.
         self.split = problem.contact.double_support == "split"
         c = problem.contact
@@ -137,17 +139,33 @@ class Builder:
 
     def feet_states(self, step: int) -> np.ndarray:
         """The problem's soles at every sample of ``step``: (n, 2, 9), the right then the left sole's
-        position, velocity and acceleration in the ground frame (m, m/s, m/s^2)."""
+        position, velocity and acceleration in the ground frame (m, m/s, m/s^2), as
+        :func:`naoopt.gait.world_trajectories` lays them out (numpy: the gait's splines)."""
         if step not in self._feet_cache:
-            t = ca.SX.sym("t")
-            w = world_trajectories(self.problem.gait, t, step)
-            e = ca.vertcat(w["r_sole"], w["l_sole"])
-            de = ca.jacobian(e, t)
-            f = ca.Function("feet", [t], [ca.vertcat(e, de, ca.jacobian(de, t))])
-            v = np.array(f.map(len(self.step_times(step)))(self.step_times(step)[None, :])).T  # (n, 18)
-            self._feet_cache[step] = np.stack(
-                [v[:, [0, 1, 2, 6, 7, 8, 12, 13, 14]], v[:, [3, 4, 5, 9, 10, 11, 15, 16, 17]]], 1
-            )
+            g = self.problem.gait
+            sp = g.splines()
+            L, w = g.step_length, g.foot_separation / 2
+            tau = self.step_times(step) - step * g.step_time
+            swinging = tau >= g.t2 - EPS
+            n = len(tau)
+            swing = np.zeros((n, 9))  # x, y, z; x', y', z'; x'', y'', z'' of the swing sole
+            for axis, name in ((0, "x_f"), (2, "z_f")):
+                for d in range(3):
+                    v = sp[name](np.where(swinging, tau, g.t2), d)
+                    rest = -L if (axis == 0 and d == 0) else 0.0
+                    swing[:, 3 * d + axis] = np.where(swinging, v, rest)
+            if step == 0:  # right stance at (0, -w, 0); the left swings from -L to L
+                right = np.zeros((n, 9))
+                right[:, 1] = -w
+                left = swing.copy()
+                left[:, 1] = w
+            else:  # left stance at (L, w, 0); the right swings from 0 to 2 L
+                left = np.zeros((n, 9))
+                left[:, 0], left[:, 1] = L, w
+                right = swing.copy()
+                right[:, 0] += L
+                right[:, 1] = -w
+            self._feet_cache[step] = np.stack([right, left], 1)
         return self._feet_cache[step]
 
     def kernel_constants(self) -> np.ndarray:
@@ -174,6 +192,14 @@ class Builder:
         if step not in self._rows:
             self._rows[step] = rows(self, step)
         return self._rows[step]
+
+    def rows_csr(self, step: int) -> sps.csr_matrix:
+        """The constraint rows' matrix S of ``step`` as scipy CSR (computed once)."""
+        if step not in self._rows_csr:
+            S = self.rows(step).S.tocsr()
+            S.eliminate_zeros()
+            self._rows_csr[step] = S
+        return self._rows_csr[step]
 
     @cached_property
     def path_rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, list[tuple[str, float]]]:
@@ -204,17 +230,24 @@ class Builder:
         """Edge normals and offsets (A zmp <= b) of the support polygon at each sample of ``step``
         (the feet are fixed, so these are numbers; computed once per step)."""
         if step not in self._polygon_cache:
-            t = ca.SX.sym("t")
-            w = world_trajectories(self.problem.gait, t, step)
-            feet = ca.Function("feet", [t], [w["l_sole"], w["r_sole"], w["double"]])
-            A_all, b_all, feet_all = [], [], []
-            for ti in self.step_times(step):
-                l_sole, r_sole, double = (np.array(v).ravel() for v in feet(ti))
-                poly = support_polygon(self.problem.support_polygon, step, bool(double[0]), l_sole, r_sole)
-                A, b = halfplanes(poly)
-                A_all.append(A)
-                b_all.append(b)
-                feet_all.append((r_sole, l_sole, bool(double[0])))  # stance of step 0, of step 1
+            g = self.problem.gait
+            soles = self.feet_states(step)[:, :, 0:3]  # right, left
+            double = self.step_times(step) - step * g.step_time < g.t2 - EPS  # the swing sole still rests
+            A_all, b_all, feet_all, seen = [], [], [], {}
+            for i in range(len(double)):
+                r_sole, l_sole = soles[i, 0], soles[i, 1]
+                stance = r_sole if step == 0 else l_sole  # single support: the stance sole alone
+                key = (
+                    (True, *np.round(l_sole, 12), *np.round(r_sole, 12))
+                    if double[i]
+                    else (False, *np.round(stance, 12))
+                )
+                if key not in seen:  # single support: the same stance sole at every sample
+                    poly = support_polygon(self.problem.support_polygon, step, bool(double[i]), l_sole, r_sole)
+                    seen[key] = halfplanes(poly)
+                A_all.append(seen[key][0])
+                b_all.append(seen[key][1])
+                feet_all.append((r_sole, l_sole, bool(double[i])))  # stance of step 0, of step 1
             self._polygon_cache[step] = (A_all, b_all, feet_all)
         return self._polygon_cache[step]
 

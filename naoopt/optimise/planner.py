@@ -3,10 +3,13 @@
 A :class:`Planner` is built once for a problem (its first, cold solve included). ``replan``
 changes the step length, the step time (the lift-off ``t2`` and apex ``t3`` in proportion, so
 that the samples keep their phases) or fixes the torso's start state, and solves again from the
-last solution: its point, its multipliers and its working set of rows
-(:mod:`~naoopt.optimise.working_set`), with IPOPT's warm-start options
-(:data:`~naoopt.optimise.solve.WARM`). The NLP's structure does not change, so the solver of the
-first solve is reused and only its numbers are new. Every re-plan's result is checked like a full
+last solution: its point (the torso's forward knots scaled with the step length, its slopes with
+the step time), its multipliers and its working set of rows (:mod:`~naoopt.optimise.working_set`),
+with the Gauss-Newton SQP (:mod:`~naoopt.optimise.sqp`: an active-set method keeps the last
+active set; IPOPT, an interior-point method, walked 20-50 iterations from the same start), IPOPT
+taking over where it does not converge. The NLP's structure does not change, so the layout and
+the compiled functions of the first solve are reused and only their numbers are new.
+Every re-plan's result is checked like a full
 solve's: every row of the full problem on the solver's grid (``Result.grid_violations``), and on
 request the dense re-check between the samples (:meth:`Planner.verify`).
 
@@ -55,7 +58,8 @@ class Planner:
         gait = problem.gait if problem.gait.source == "constraints" else replace(problem.gait, source="constraints")
         self.problem = replace(problem, gait=gait)
         b = Builder(self.problem, self.robot, self.settings)
-        self.result: Result = solve(b, b.start(), self.evaluator)
+        self._layouts: dict[object, object] = {}  # the layouts of the plans (one structure)
+        self.result: Result = solve(b, b.start(), self.evaluator, layouts=self._layouts)  # type: ignore[arg-type]
         if not self.result.success:
             raise InputError("problem", "a problem whose first solve succeeds", self.result.status)
         self._builder = b
@@ -100,10 +104,18 @@ class Planner:
         x0 = np.array(last.stats["x"], dtype=float)
         if x0.shape != (b.n_params,):
             raise InputError("replan", f"a change that keeps the {x0.size} variables", str(b.n_params))
+        # the predictor: the torso's forward knots scale with the step length, every slope with
+        # the inverse of the step time
+        n_t, old = b.spline.n_params, self.problem.gait
+        x0[0:n_t:6] *= problem.gait.step_length / old.step_length
+        x0[1:n_t:6] *= problem.gait.step_length / old.step_length
+        for a in range(3):
+            x0[2 * a + 1 : n_t : 6] *= old.step_time / problem.gait.step_time
         if lbx is not None:
             x0[:6] = lbx[:6]
         warm = {"lam_g": last.stats["lam_g"], "lam_x": last.stats["lam_x"]}
-        r = solve(b, x0, self.evaluator, keep=np.asarray(last.stats["keep"]), warm=warm, lbx=lbx, ubx=ubx)
+        r = solve(b, x0, self.evaluator, keep=np.asarray(last.stats["keep"]), warm=warm, lbx=lbx, ubx=ubx,
+                  first="sqp", layouts=self._layouts)  # type: ignore[arg-type]  # fmt: skip
         r.stats["t_replan"] = time.perf_counter() - t0
         self.problem, self.result, self._builder = problem, r, b
         return r

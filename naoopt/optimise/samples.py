@@ -12,36 +12,30 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import casadi as ca
 import numpy as np
+import scipy.sparse as sps
 
 from ..gait import double_support
 from ..models import JOINT_NAMES
+from .kernel import N_Y, Y_LAYOUT, Y  # noqa: F401  (the outputs y, defined with the kernel)
 
-#: The per-sample outputs y: (name, size), in order.
-Y_LAYOUT = (
-    ("zmp", 2),
-    ("q", 12),
-    ("qd", 12),
-    ("tau", 12),
-    ("reach", 2),
-    ("fz", 1),
-    ("hip_z", 1),
-    ("swing_z", 1),
-    ("wrench", 6),
-    ("w", 6),
-    ("cost", 1),
-)
-N_Y = sum(n for _, n in Y_LAYOUT)
-#: Index of the first entry of each output in y.
-Y = {name: sum(n for _, n in Y_LAYOUT[:k]) for k, (name, _) in enumerate(Y_LAYOUT)}
+
+def _selection(name: str) -> np.ndarray:
+    size = dict(Y_LAYOUT)[name]
+    E = np.zeros((size, N_Y))
+    E[:, Y[name] : Y[name] + size] = np.eye(size)
+    return E
+
+
+#: The rows of y of each output (a selection matrix per name).
+_PICK = {name: _selection(name) for name, _ in Y_LAYOUT}
 
 
 @dataclass(frozen=True)
 class Rows:
     """The constraint rows of one step: ``g = S vec(Y) - offset`` with ``lower <= g <= upper``."""
 
-    S: ca.DM  # rows x (N_Y samples), block diagonal
+    S: sps.csr_matrix  # rows x (N_Y samples), block diagonal
     offset: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
@@ -60,30 +54,38 @@ def rows(builder: object, step: int) -> Rows:
     A_all, b_all, _ = b.polygons(step)  # type: ignore[attr-defined]
     blocks, off, lo, up, labels = [], [], [], [], []
 
-    def add(S: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray, what: list[str], t: float) -> None:
+    def add(S: np.ndarray, c: object, lb: object, ub: object, what: list[str], t: float) -> None:
         blocks[-1].append(S)
-        off.extend(c)
-        lo.extend(lb)
-        up.extend(ub)
-        labels.extend((w, t) for w in what)
+        off.append(np.asarray(c, dtype=float))
+        lo.append(np.asarray(lb, dtype=float))
+        up.append(np.asarray(ub, dtype=float))
+        labels.extend([(w, t) for w in what])
 
     def pick(name: str, idx: object = None) -> np.ndarray:
-        size = dict(Y_LAYOUT)[name]
-        E = np.zeros((size, N_Y))
-        E[:, Y[name] : Y[name] + size] = np.eye(size)
+        E = _PICK[name]
         return E if idx is None else E[idx]
 
+    # the rows every sample has, the same at each: joints, speeds, torques, reach, vertical reaction
+    fixed = [
+        (pick("q"), np.zeros(12), lower, upper, [f"joint limit {j}" for j in JOINT_NAMES]),
+        (
+            pick("qd", fast),
+            np.zeros(fast.size),
+            -vlim[fast],
+            vlim[fast],
+            [f"speed limit {JOINT_NAMES[k]}" for k in fast],
+        ),
+        (pick("tau"), np.zeros(12), -tlim, tlim, [f"torque limit {j}" for j in JOINT_NAMES]),
+        (pick("reach"), np.zeros(2), np.zeros(2), np.full(2, np.inf), ["reach left", "reach right"]),
+        (pick("fz"), [0.0], [s.min_vertical_reaction], [np.inf], ["vertical reaction"]),
+    ]
+    fixed = [(np.vstack([f[0] for f in fixed]), *(np.concatenate([np.asarray(f[k], dtype=float) for f in fixed])
+             for k in (1, 2, 3)), sum((f[4] for f in fixed), []))]  # fmt: skip
     for i, ti in enumerate(b.step_times(step)):  # type: ignore[attr-defined]
         blocks.append([])
         A, bb = A_all[i], b_all[i]
         add(A @ pick("zmp"), bb, np.full(len(bb), -np.inf), np.full(len(bb), -s.zmp_margin), ["zmp"] * len(bb), ti)
-        add(pick("q"), np.zeros(12), lower, upper, [f"joint limit {j}" for j in JOINT_NAMES], ti)
-        if fast.size:
-            add(pick("qd", fast), np.zeros(fast.size), -vlim[fast], vlim[fast],
-                [f"speed limit {JOINT_NAMES[k]}" for k in fast], ti)  # fmt: skip
-        add(pick("tau"), np.zeros(12), -tlim, tlim, [f"torque limit {j}" for j in JOINT_NAMES], ti)
-        add(pick("reach"), np.zeros(2), np.zeros(2), np.full(2, np.inf), ["reach left", "reach right"], ti)
-        add(pick("fz"), [0.0], [s.min_vertical_reaction], [np.inf], ["vertical reaction"], ti)
+        add(*fixed[0], ti)
         if b.split and b.is_double(step, i):  # type: ignore[attr-defined]
             stance, other = ("r_sole", "l_sole") if step == 0 else ("l_sole", "r_sole")
             C = b.cones  # type: ignore[attr-defined]
@@ -97,8 +99,17 @@ def rows(builder: object, step: int) -> Rows:
             add(rows_c, np.zeros(len(rows_c)), np.zeros(len(rows_c)), np.full(len(rows_c), np.inf), what, ti)
             share = np.vstack([ez @ w - lo_s * (ez @ W), hi_s * (ez @ W) - ez @ w])
             add(share, np.zeros(2), np.zeros(2), np.full(2, np.inf), ["load transfer"] * 2, ti)
-    S = ca.diagcat(*[ca.sparsify(ca.DM(np.vstack(blk))) for blk in blocks])
-    return Rows(S, np.array(off, dtype=float), np.array(lo, dtype=float), np.array(up, dtype=float), labels)
+    rr, cc, vv, row0 = [], [], [], 0
+    for i, blk in enumerate(blocks):  # block diagonal: sample i's rows on its own N_Y outputs
+        M = np.vstack(blk)
+        r, c = np.nonzero(M)
+        rr.append(r + row0)
+        cc.append(c + i * N_Y)
+        vv.append(M[r, c])
+        row0 += M.shape[0]
+    shape = (row0, N_Y * len(blocks))
+    S = sps.csr_matrix((np.concatenate(vv), (np.concatenate(rr), np.concatenate(cc))), shape=shape)
+    return Rows(S, np.concatenate(off), np.concatenate(lo), np.concatenate(up), labels)
 
 
 #: The linear path constraints (hip height, foot clearance) are held on a grid this many times

@@ -215,6 +215,20 @@ def optimise(
                  jit=use_jit, expand=expand, t_build=t_build)  # fmt: skip
 
 
+def _layout(b: Builder, keep: np.ndarray | None, known: dict[object, Layout]) -> tuple[Layout, np.ndarray]:
+    """The layout of ``b`` holding ``keep`` (None: all rows) and its numbers: the one in ``known``
+    (a caller's, from an earlier problem of the same structure) when the numbers fit it."""
+    name = "all" if keep is None else np.asarray(keep).tobytes()
+    lay = known.get(name)
+    if lay is not None:
+        try:
+            return lay, b.data(lay)
+        except InputError:  # the structure changed (more polygon edges, other samples): a new layout
+            pass
+    lay = known[name] = b.layout_for(keep)
+    return lay, b.data(lay)
+
+
 def solve(
     b: Builder,
     x0: np.ndarray,
@@ -227,18 +241,30 @@ def solve(
     jit: bool = False,
     expand: bool = False,
     t_build: float | None = None,
+    first: str = "ipopt",
+    layouts: dict[object, Layout] | None = None,
 ) -> Result:
     """Solve ``b``'s NLP from ``x0`` with a working set of rows (``keep``: indices into
     :meth:`Builder.bounds`' rows; default :func:`~naoopt.optimise.working_set.initial`), grown
-    until every row holds (see :mod:`~naoopt.optimise.working_set`). ``warm``: ``lam_g`` (all
-    rows) and ``lam_x`` of an earlier solution, to warm-start from; ``lbx``, ``ubx``: bounds on
-    the variables (a fixed start state)."""
+    until every row holds (see :mod:`~naoopt.optimise.working_set`).
+
+    The first round runs IPOPT (``first="ipopt"``; ``warm``: ``lam_g`` of all rows and ``lam_x``
+    of an earlier solution to warm-start it) or the Gauss-Newton SQP (``first="sqp"``, from a point
+    next to the answer: :mod:`~naoopt.optimise.sqp`); the later rounds, which start from the last
+    round's answer, run the SQP. Where the SQP does not converge, IPOPT takes over from its start.
+    (The ``casadi`` evaluator runs IPOPT only.) ``lbx``, ``ubx``: bounds on the variables (a
+    fixed start state). ``layouts``: the caller's layouts of earlier solves, reused where the
+    structure is the same (a planner's)."""
+    from . import sqp
+
     t_start = time.perf_counter() if t_build is None else t_build
+    known = {} if layouts is None else layouts
     lbg, ubg, labels = b.bounds()
-    P_all = b.data()
-    rows = all_rows(b.layout, b.robot, evaluator)
-    f0, g0 = (np.array(v).ravel() for v in rows(x0, P_all))
+    full, P_all = _layout(b, None, known)
+    rows = all_rows(full, b.robot, evaluator)
+    f0 = np.array([np.nan])  # the start's objective: not evaluated where the caller gives the working set
     if keep is None:
+        f0, g0 = (np.array(v).ravel() for v in rows(x0, P_all))
         keep = working_set.initial(labels, g0, lbg, ubg, b.dt, b.problem.gait.cycle_time)
     lam_g = np.zeros(len(lbg)) if not warm else np.asarray(warm["lam_g"], dtype=float)
     lam_x = None if not warm else np.asarray(warm["lam_x"], dtype=float)
@@ -246,32 +272,44 @@ def solve(
     rounds, stats = [], {}
     t_setup = time.perf_counter() - t_start
     wall = 0.0
+    tol = max(1e-6, 10 * b.settings.tol)
     for k in range(MAX_ROUNDS):
-        lay = b.layout_for(keep)
-        warm_start = bool(warm) and k == 0  # a later round starts from the last point, its multipliers anew
-        S = solver(lay, b.robot, b.settings, evaluator, log == "quiet", jit, expand, WARM if warm_start else None)
-        args: dict[str, object] = {"x0": x, "p": b.data(lay), "lbg": lbg[keep], "ubg": ubg[keep]}
-        if lbx is not None:
-            args.update({"lbx": lbx, "ubx": ubx})
-        if warm_start:
-            args["lam_g0"] = lam_g[keep]
-            if lam_x is not None:
-                args["lam_x0"] = lam_x
+        lay, P = _layout(b, keep, known)
+        method = "sqp" if evaluator == "compiled" and (k > 0 or first == "sqp") else "ipopt"
         t0 = time.perf_counter()
-        with ipopt_log(log):
-            sol = S(**args)
+        st: dict[str, object] = {}
+        if method == "sqp":
+            r = sqp.solve(lay, b.robot, P, x, lbg[keep], ubg[keep], lbx, ubx, lam_g[keep])
+            if r.success:
+                x, lam_x = r.x, r.lam_x
+                lam_g = np.zeros(len(lbg))
+                lam_g[keep] = r.lam_g
+                st = {"iter_count": r.iterations, "return_status": r.status, "success": True}
+            else:
+                method = f"ipopt (after the sqp: {r.status})"
+        if not st:
+            warm_start = bool(warm) and k == 0  # a later round starts from the last point, its multipliers anew
+            S = solver(lay, b.robot, b.settings, evaluator, log == "quiet", jit, expand, WARM if warm_start else None)
+            args: dict[str, object] = {"x0": x, "p": P, "lbg": lbg[keep], "ubg": ubg[keep]}
+            if lbx is not None:
+                args.update({"lbx": lbx, "ubx": ubx})
+            if warm_start:
+                args["lam_g0"] = lam_g[keep]
+                if lam_x is not None:
+                    args["lam_x0"] = lam_x
+            with ipopt_log(log):
+                sol = S(**args)
+            st = dict(S.stats())
+            x = np.array(sol["x"]).ravel()
+            lam_g = np.zeros(len(lbg))
+            lam_g[keep] = np.array(sol["lam_g"]).ravel()
+            lam_x = np.array(sol["lam_x"]).ravel()
         wall += time.perf_counter() - t0
-        st = dict(S.stats())
-        x = np.array(sol["x"]).ravel()
-        lam_g = np.zeros(len(lbg))
-        lam_g[keep] = np.array(sol["lam_g"]).ravel()
-        lam_x = np.array(sol["lam_x"]).ravel()
-        _, g = (np.array(v).ravel() for v in rows(x, P_all))
+        f_all, g = (np.array(v).ravel() for v in rows(x, P_all))
         viol = np.maximum(lbg - g, g - ubg)
-        tol = max(1e-6, 10 * b.settings.tol)
         new = np.setdiff1d(np.flatnonzero(~(viol <= GROW)), keep)
-        rounds.append({"rows": int(len(keep)), "iterations": int(st["iter_count"]), "status": st["return_status"],
-                       "added": int(len(new))})  # fmt: skip
+        rounds.append({"rows": int(len(keep)), "method": method, "iterations": int(st["iter_count"]),  # type: ignore[call-overload]
+                       "status": st["return_status"], "added": int(len(new))})  # fmt: skip
         for name, v in st.items():
             if name.startswith(("t_wall_", "t_proc_", "n_call_")):
                 stats[name] = stats.get(name, 0) + v
@@ -290,7 +328,7 @@ def solve(
         {"constraint": labels[i][0], "t": float(labels[i][1]), "by": float(viol[i])}
         for i in np.flatnonzero(~(viol <= tol))
     ]
-    f = float(np.array(rows(x, P_all)[0]).ravel()[0])
+    f = float(f_all[0])
     return Result(
         str(stats["return_status"]),
         bool(stats["success"]) and not bad,

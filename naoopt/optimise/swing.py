@@ -13,7 +13,6 @@ interior knot k, axis a (0: x, 1: z).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cache
 
 import casadi as ca
 import numpy as np
@@ -74,12 +73,41 @@ class SwingSpline:
 
     def basis(self, ts: np.ndarray, n_params: int) -> tuple[np.ndarray, np.ndarray]:
         """(B, c): B p + c = (x, z, x', z', x'', z'') of the swing at each cycle time of ``ts``,
-        stacked (6 N x ``n_params``: the whole optimiser's vector, zeros outside this spline's)."""
-        f = _basis_function(self, n_params)
+        stacked (6 N x ``n_params``: the whole optimiser's vector, zeros outside this spline's).
+        Closed form (numpy), as :meth:`path` builds it."""
         ts = np.asarray(ts, dtype=float).ravel()
-        J, c = f.map(len(ts))(ts[None, :], np.zeros((n_params, 1)))
-        J = np.array(J).T.reshape(len(ts), n_params, 6).transpose(0, 2, 1)
-        return J.reshape(6 * len(ts), n_params), np.array(c).T.ravel()
+        kn, L, T = np.array(self.knots), self.step_length, self.step_time
+        K = len(kn) - 1
+        tau = np.where(ts < T, ts, ts - T)
+        moving = tau >= kn[0] - EPS
+        k = np.clip(np.searchsorted(kn, tau, side="right") - 1, 0, K - 1)
+        h = kn[k + 1] - kn[k]
+        u = (tau - kn[k]) / h
+        H = np.stack(
+            [
+                [2 * u**3 - 3 * u**2 + 1, h * (u**3 - 2 * u**2 + u), -2 * u**3 + 3 * u**2, h * (u**3 - u**2)],
+                [(6 * u**2 - 6 * u) / h, 3 * u**2 - 4 * u + 1, (-6 * u**2 + 6 * u) / h, 3 * u**2 - 2 * u],
+                [(12 * u - 6) / h**2, (6 * u - 4) / h, (-12 * u + 6) / h**2, (6 * u - 2) / h],
+            ]
+        )
+        n = len(ts)
+        B = np.zeros((n, 3, 2, n_params))
+        c = np.zeros((n, 3, 2))
+        ends = np.array([-L, L])  # x at lift-off and at touch-down (z = 0, slopes 0 at both)
+        for end, w_val, w_slope in ((0, 0, 1), (1, 2, 3)):  # the piece's start and end knot
+            kk = k + end
+            fixed = (kk == 0) | (kk == K)
+            col = self.offset + 4 * (kk - 1)
+            for a in range(2):
+                for d in range(3):
+                    rows = np.flatnonzero(moving & ~fixed)
+                    B[rows, d, a, col[rows] + 2 * a] += H[d, w_val, rows]
+                    B[rows, d, a, col[rows] + 2 * a + 1] += H[d, w_slope, rows]
+                    if a == 0:
+                        rows = np.flatnonzero(moving & fixed)
+                        c[rows, d, 0] += H[d, w_val, rows] * ends[np.minimum(kk[rows], 1)]
+        c[~moving, 0, 0] = -L  # at rest before lift-off
+        return B.reshape(6 * n, n_params), c.reshape(6 * n)
 
     def fit(self, gait: GaitParameters) -> np.ndarray:
         """Parameters taking the gait's swing splines' values and slopes at the interior knots."""
@@ -90,16 +118,6 @@ class SwingSpline:
                 s = sp[name]
                 p += [float(s(np.array([t]))[0]), float(s(np.array([t]), 1)[0])]
         return np.array(p)
-
-
-@cache
-def _basis_function(spline: SwingSpline, n_params: int) -> ca.Function:
-    """(t, p) -> (vec dE/dp, E), E = the swing's (x, z) and two derivatives: built once per spline."""
-    p, t = ca.SX.sym("p", n_params), ca.SX.sym("t")
-    e = spline.path(t, p)
-    ed = ca.jacobian(e, t)
-    v = ca.vertcat(e, ed, ca.jacobian(ed, t))
-    return ca.Function("Bs", [t, p], [ca.vec(ca.jacobian(v, p)), v])
 
 
 def swing_spline(gait: GaitParameters, interior: int, offset: int) -> SwingSpline:

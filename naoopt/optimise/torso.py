@@ -5,7 +5,6 @@ the next; each sample sees it through :func:`naoopt.gait.local_quadratic` (posit
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cache
 
 import casadi as ca
 import numpy as np
@@ -62,12 +61,46 @@ class TorsoSpline:
 
     def basis(self, ts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(B, c) with B p + c = (hips, hips', hips'') at each time of ``ts``, stacked (9 N): the torso
-        is affine in p (the mirrored last knot adds the step length)."""
-        f = _basis_function(self)
+        is affine in p (the mirrored last knot adds the step length). Closed form (numpy): the
+        Hermite basis polynomials and their derivatives, as :meth:`hips` builds them."""
         ts = np.asarray(ts, dtype=float).ravel()
-        J, c = f.map(len(ts))(ts[None, :], np.zeros((self.n_params, 1)))
-        J = np.array(J).T.reshape(len(ts), self.n_params, 9).transpose(0, 2, 1)
-        return J.reshape(9 * len(ts), self.n_params), np.array(c).T.ravel()
+        K, T, L = len(self.knots) - 1, self.step_time, self.step_length
+        kn = np.array(self.knots)
+        second = ts >= T
+        tau = np.where(second, ts - T, ts)
+        k = np.clip(np.searchsorted(kn, tau, side="right") - 1, 0, K - 1)  # the piece (as if_else picks it)
+        h = kn[k + 1] - kn[k]
+        u = (tau - kn[k]) / h
+        # the Hermite polynomials (value, slope-weighted) at u, and their first and second derivatives in tau
+        H = np.stack(
+            [
+                [2 * u**3 - 3 * u**2 + 1, h * (u**3 - 2 * u**2 + u), -2 * u**3 + 3 * u**2, h * (u**3 - u**2)],
+                [(6 * u**2 - 6 * u) / h, 3 * u**2 - 4 * u + 1, (-6 * u**2 + 6 * u) / h, 3 * u**2 - 2 * u],
+                [(12 * u - 6) / h**2, (6 * u - 4) / h, (-12 * u + 6) / h**2, (6 * u - 2) / h],
+            ]
+        )  # (derivative, basis, time)
+        n = len(ts)
+        B = np.zeros((n, 3, 3, self.n_params))  # time, derivative, axis, parameter
+        c = np.zeros((n, 3, 3))
+        i = np.arange(n)
+        last = k + 1 == K
+        mirror = np.array([1.0, -1.0, 1.0])  # the last knot is the first mirrored: x + L, -y, z
+        for a in range(3):
+            for d in range(3):
+                B[i, d, a, 6 * k + 2 * a] += H[d, 0]
+                B[i, d, a, 6 * k + 2 * a + 1] += H[d, 1]
+                j = np.where(last, 0, 6 * (k + 1))
+                sgn = np.where(last, mirror[a], 1.0)
+                B[i, d, a, j + 2 * a] += sgn * H[d, 2]
+                B[i, d, a, j + 2 * a + 1] += sgn * H[d, 3]
+                if a == 0:
+                    c[:, d, 0] += np.where(last, L * H[d, 2], 0.0)
+        # the second step: x advanced by L, y negated
+        flip = np.where(second, -1.0, 1.0)
+        B[:, :, 1] *= flip[:, None, None]
+        c[:, :, 1] *= flip[:, None]
+        c[:, 0, 0] += np.where(second, L, 0.0)
+        return B.reshape(9 * n, self.n_params), c.reshape(9 * n)
 
     def fit(self, gait: GaitParameters) -> np.ndarray:
         """Parameters reproducing the gait's torso splines at the knots (their values, and the
@@ -90,16 +123,6 @@ class TorsoSpline:
         rows = np.concatenate([9 * i + np.arange(3) for i in range(len(t))])
         target = np.asarray(hips, dtype=float).ravel() - c[rows]
         return np.linalg.lstsq(B[rows], target, rcond=None)[0]
-
-
-@cache
-def _basis_function(spline: TorsoSpline) -> ca.Function:
-    """(t, p) -> (vec dE/dp, E), E = (hips, hips', hips''): built once per spline."""
-    p, t = ca.SX.sym("p", spline.n_params), ca.SX.sym("t")
-    h = spline.hips(t, p)
-    hd = ca.jacobian(h, t)
-    e = ca.vertcat(h, hd, ca.jacobian(hd, t))
-    return ca.Function("B", [t, p], [ca.vec(ca.jacobian(e, p)), e])
 
 
 def torso_spline(problem: Problem, settings: Settings) -> TorsoSpline:

@@ -1,0 +1,173 @@
+"""A Gauss-Newton SQP for solves that start next to their answer: re-plans and a working set's
+later rounds.
+
+IPOPT is an interior-point method: from a point next to the optimum, after a centimetre's change
+of the step length, it still walks the barrier path (20-50 iterations measured). An SQP with an
+active-set QP takes the solution's active set with it. Each iteration here evaluates the NLP's
+gradient, constraint rows and Jacobian and the Gauss-Newton Hessian in one compiled call
+(:mod:`~naoopt.optimise.compiled`), and solves
+
+    min_d  1/2 d^T H d + grad^T d   s.t.  lbg - g <= J d <= ubg - g,  lbx - x <= d <= ubx - x
+
+with DAQP (a dual active-set QP solver, warm-started with the last multipliers), holding only the
+rows within reach of the step (their slack below ``REACH`` times the change the last step made to
+them, or active): the others are checked on the linearisation after the
+QP and join it when it breaks them. Full steps, with a backtracking on the l1 merit function when
+it does not decrease. The Gauss-Newton Hessian gives linear convergence (a rate of about 0.15 per
+iteration measured on paper_walk_v5), so it stops when what is left of the variables, estimated
+as rate / (1 - rate) times the last step, is below ``STEP_TOL`` of the largest (the wrenches, N).
+When it does not converge, the caller
+falls back to IPOPT.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sps
+
+from ..models import Robot
+from . import library
+from .compiled import step_function
+from .layout import Layout
+
+MAX_ITER = 40
+STEP_TOL = 2e-6
+REACH = 2.0
+BIG = 1e30  # DAQP's stand-in for an infinite bound
+
+
+@dataclass
+class SqpResult:
+    """The outcome of :func:`solve`: the point, its multipliers (rows, variables), iterations."""
+
+    x: np.ndarray
+    lam_g: np.ndarray
+    lam_x: np.ndarray
+    f: float
+    iterations: int
+    success: bool
+    status: str
+    qp_rows: list[int] = field(default_factory=list)
+
+
+class _Step:
+    """(x, p) -> (f, grad, g, J, H) of a layout in one call, with J and H as scipy matrices."""
+
+    def __init__(self, lay: Layout, robot: Robot) -> None:
+        self.fn, J_sp, H_sp = step_function(lay, library.functions(robot))
+        self.J_index = (np.array(J_sp.row()), np.array(J_sp.colind()), J_sp.shape)
+        self.H_index = (np.array(H_sp.row()), np.array(H_sp.colind()), H_sp.shape)
+        # evaluated in place on numpy arrays (CasADi's buffer interface: no conversions)
+        self.args = [np.zeros(self.fn.nnz_in(i)) for i in range(2)]
+        self.res = [np.zeros(self.fn.nnz_out(i)) for i in range(5)]
+        self.buffer, self.run = self.fn.buffer()
+        for i, a in enumerate(self.args):
+            self.buffer.set_arg(i, memoryview(a))
+        for i, r in enumerate(self.res):
+            self.buffer.set_res(i, memoryview(r))
+
+    def __call__(
+        self, x: np.ndarray, P: np.ndarray
+    ) -> tuple[float, np.ndarray, np.ndarray, sps.csr_matrix, np.ndarray]:
+        self.args[0][:] = x
+        self.args[1][:] = P
+        self.run()
+        f, grad, g, J, H = (r.copy() for r in self.res)
+        r, c, shape = self.J_index
+        J = sps.csc_matrix((J, r, c), shape=shape)
+        r, c, shape = self.H_index
+        Hd = sps.csc_matrix((H, r, c), shape=shape).toarray()
+        Hd = Hd + np.triu(Hd, 1).T
+        return float(f[0]), grad, g, J.tocsr(), Hd
+
+
+_STEPS: dict[tuple[object, ...], _Step] = {}
+
+
+def _step(key: tuple[object, ...], lay: Layout, robot: Robot) -> _Step:
+    if key not in _STEPS:
+        if len(_STEPS) >= 16:
+            _STEPS.pop(next(iter(_STEPS)))
+        _STEPS[key] = _Step(lay, robot)
+    return _STEPS[key]
+
+
+def _violation(g: np.ndarray, lbg: np.ndarray, ubg: np.ndarray) -> np.ndarray:
+    return np.maximum(np.maximum(lbg - g, g - ubg), 0.0)
+
+
+def solve(
+    lay: Layout,
+    robot: Robot,
+    P: np.ndarray,
+    x0: np.ndarray,
+    lbg: np.ndarray,
+    ubg: np.ndarray,
+    lbx: np.ndarray | None = None,
+    ubx: np.ndarray | None = None,
+    lam_g: np.ndarray | None = None,
+) -> SqpResult:
+    """Run the SQP on layout ``lay`` with numbers ``P`` from ``x0`` (see the module docstring)."""
+    import daqp
+
+    step = _step((lay.key(), robot.parameter_hash), lay, robot)
+    n, m = lay.n_x, len(lay.keep)
+    lbx = np.full(n, -np.inf) if lbx is None else np.asarray(lbx, dtype=float)
+    ubx = np.full(n, np.inf) if ubx is None else np.asarray(ubx, dtype=float)
+    x = np.clip(np.asarray(x0, dtype=float), lbx, ubx)
+    lam = np.zeros(m) if lam_g is None else np.asarray(lam_g, dtype=float).copy()
+    lam[np.abs(lam) <= 1e-6 * max(1.0, float(np.max(np.abs(lam), initial=0.0)))] = (
+        0.0  # an interior point's inactive rows
+    )
+    lam_x = np.zeros(n)
+    d_last: np.ndarray | None = None
+    last = np.inf
+    f, grad, g, J, H = step(x, P)
+    qp_rows: list[int] = []
+    for it in range(1, MAX_ITER + 1):
+        slack = np.minimum(g - lbg, ubg - g)
+        # the rows the last step moved to within REACH times its own move of their bound (first: the
+        # active and the violated ones)
+        moved = REACH * np.abs(J @ d_last) if d_last is not None else np.zeros(m)
+        rows = np.flatnonzero((slack <= moved) | (lam != 0))
+        for _ in range(20):  # the QP on the rows within reach; rows it breaks join it
+            A = J[rows].toarray()
+            bu = np.concatenate([np.minimum(ubx - x, BIG), np.minimum(ubg[rows] - g[rows], BIG)])
+            bl = np.concatenate([np.maximum(lbx - x, -BIG), np.maximum(lbg[rows] - g[rows], -BIG)])
+            dual = np.concatenate([lam_x, lam[rows]])
+            d, _, flag, info = daqp.solve(H, grad, A, bu, bl, dual_start=dual, eps_prox=-1, primal_tol=1e-11)
+            if flag < 1 or not np.all(np.isfinite(d)):
+                return SqpResult(x, lam, lam_x, f, it, False, f"QP failed (DAQP exit flag {flag})", qp_rows)
+            lin = g + J @ d
+            broken = np.setdiff1d(np.flatnonzero(_violation(lin, lbg, ubg) > 1e-9 * (1 + np.abs(lin))), rows)
+            if not broken.size:
+                break
+            rows = np.union1d(rows, broken)
+        qp_rows.append(int(rows.size))
+        dual = np.asarray(info["lam"], dtype=float)
+        lam_x = dual[:n]
+        lam = np.zeros(m)
+        lam[rows] = dual[n:]
+        # l1 merit with a penalty above the multipliers: a full step unless it does not decrease
+        mu = 2.0 * max(1.0, float(np.max(np.abs(lam), initial=0.0)))
+        merit0 = f + mu * float(np.sum(_violation(g, lbg, ubg)))
+        t = 1.0
+        for _ in range(12):
+            xt = x + t * d
+            ft, gradt, gt, Jt, Ht = step(xt, P)
+            if np.isfinite(ft) and ft + mu * float(np.sum(_violation(gt, lbg, ubg))) <= merit0 + 1e-12 * abs(merit0):
+                break
+            if t == 1.0 and np.isfinite(ft) and np.max(np.abs(d)) < 1e-4:  # next to the answer: the merit is round-off
+                break
+            t *= 0.5
+        x, f, grad, g, J, H = xt, ft, gradt, gt, Jt, Ht
+        rate = min(0.9, float(np.max(np.abs(t * d))) / last) if np.isfinite(last) and last > 0 else 0.9
+        d_last = t * d
+        last = float(np.max(np.abs(d_last)))
+        # linear convergence: what is left is about rate / (1 - rate) of the last step
+        if rate / (1.0 - rate) * last <= STEP_TOL * (1.0 + float(np.max(np.abs(x)))):
+            ok = float(np.max(_violation(g, lbg, ubg), initial=0.0)) <= 1e-8
+            return SqpResult(x, lam, lam_x, f, it, ok, "Solve_Succeeded" if ok else "Infeasible_Step", qp_rows)
+    return SqpResult(x, lam, lam_x, f, MAX_ITER, False, "Maximum_Iterations_Exceeded", qp_rows)
