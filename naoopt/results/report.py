@@ -83,18 +83,26 @@ def _shade(ax: object, a: Analysis) -> None:
 
 def plot_all(folder: Path, gaits: dict[str, Analysis]) -> list[str]:
     """Write every plot of the gaits (overlaid) into ``folder``; returns the file names."""
-    import matplotlib
+    # Figures straight from matplotlib.figure on the Agg canvas (no pyplot, no figure manager)
+    # and a fixed layout per figure (tight_layout costs two extra draws of every figure).
+    from matplotlib import rc_context
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    class plt:  # the two pyplot calls used below
+        @staticmethod
+        def subplots(*args: object, figsize: tuple[float, float], **kwargs: object) -> tuple[Figure, object]:
+            fig = Figure(figsize=figsize)
+            FigureCanvasAgg(fig)
+            with rc_context({"axes.titley": 1.0}):  # where the titles go anyway: no search per draw
+                return fig, fig.subplots(*args, **kwargs)  # type: ignore[arg-type]
 
     first = next(iter(gaits.values()))
     files = []
 
-    def save(fig: object, name: str) -> None:
-        fig.tight_layout()  # type: ignore[attr-defined]
-        fig.savefig(folder / name, dpi=90)  # type: ignore[attr-defined]
-        plt.close(fig)  # type: ignore[arg-type]
+    def save(fig: Figure, name: str, **layout: float) -> None:
+        fig.subplots_adjust(**layout)
+        fig.savefig(folder / name, dpi=90, pil_kwargs={"compress_level": 1})  # fast zlib: a larger file
         files.append(name)
 
     for fig_no, (key, unit, what) in ((2, ("q", "rad", "joint angles")), (5, ("tau", "N m", "joint torques"))):
@@ -111,7 +119,8 @@ def plot_all(folder: Path, gaits: dict[str, Analysis]) -> list[str]:
                 ax.set_xlabel("t (s); grey: double support")
             axes[0, 0].legend(fontsize=8)
             fig.suptitle(f"Fig. {fig_no + k} (model): {what}, {title}")
-            save(fig, f"fig{fig_no + k}_{stem}_{'angles' if key == 'q' else 'torques'}.png")
+            name = f"fig{fig_no + k}_{stem}_{'angles' if key == 'q' else 'torques'}.png"
+            save(fig, name, left=0.1, right=0.983, bottom=0.106, top=0.876, wspace=0.25, hspace=0.22)
     for fig_no, key, title in ((8, "acc_m2", "m2 (right thigh)"), (9, "acc_m3", "m3 (torso)")):
         fig, axes = plt.subplots(3, 1, figsize=(8, 6), sharex=True)
         for k, (ax, c) in enumerate(zip(axes, "xyz")):
@@ -123,7 +132,8 @@ def plot_all(folder: Path, gaits: dict[str, Analysis]) -> list[str]:
         axes[0].legend(fontsize=8)
         axes[-1].set_xlabel("t (s)")
         fig.suptitle(f"Fig. {fig_no} (model): acceleration of {title} in the world frame")
-        save(fig, f"fig{fig_no}_{key[4:]}_acceleration.png")
+        layout = {"left": 0.1, "right": 0.981, "bottom": 0.098, "top": 0.918, "hspace": 0.14}
+        save(fig, f"fig{fig_no}_{key[4:]}_acceleration.png", **layout)
     fig, axes = plt.subplots(2, 2, figsize=(10, 6))
     for label, a in gaits.items():
         d = a.data
@@ -145,7 +155,7 @@ def plot_all(folder: Path, gaits: dict[str, Analysis]) -> list[str]:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     fig.suptitle("Trajectories in the world frame (torso frame origin, soles)")
-    save(fig, "trajectories.png")
+    save(fig, "trajectories.png", left=0.08, right=0.975, bottom=0.064, top=0.886, wspace=0.18, hspace=0.28)
     fig, ax = plt.subplots(figsize=(9, 4.5))
     poly = first.problem.support_polygon
     drawn = set()
@@ -170,7 +180,7 @@ def plot_all(folder: Path, gaits: dict[str, Analysis]) -> list[str]:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper left")
     ax.set_title("ZMP over the foot outlines (grey), one cycle")
-    save(fig, "zmp.png")
+    save(fig, "zmp.png", left=0.07, right=0.983, bottom=0.13, top=0.919)
     fig, (ax_f, ax_c) = plt.subplots(1, 2, figsize=(12, 4.5), gridspec_kw={"width_ratios": [1, 1.4]})
     _shade(ax_f, first)
     for label, a in gaits.items():
@@ -192,5 +202,5 @@ def plot_all(folder: Path, gaits: dict[str, Analysis]) -> list[str]:
     for ax in (ax_f, ax_c):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-    save(fig, "feet.png")
+    save(fig, "feet.png", left=0.055, right=0.988, bottom=0.13, top=0.919, wspace=0.14)
     return files
