@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import casadi as ca
 import numpy as np
@@ -58,8 +58,59 @@ def motion_function(
     Outputs besides the joint motion: ``tau`` (the stance sole's single-support torques),
     ``zmp``, ``fz``, ``wrench`` (6: the ground's force and moment at the stance sole's origin,
     stance sole frame), ``other_sole`` (3: the other sole's origin in the stance sole's frame).
+
+    Built once per process for the same arguments (frozen dataclasses and callables; with an
+    unhashable argument, every time).
     """
-    ground = ground or Ground()
+    key = (robot, gait, step, hips, n_params, swing, ground or Ground())
+    try:
+        hash(key)
+    except TypeError:
+        return _motion_function(*key)
+    return _cached_motion_function(*key)
+
+
+def _mapped_motion_function(
+    robot: Robot,
+    gait: GaitParameters,
+    n: int,
+    hips: Callable[[ca.SX, ca.SX], ca.SX] | None,
+    n_params: int,
+    swing: Callable[[ca.SX, ca.SX], ca.SX] | None,
+    ground: Ground,
+) -> ca.Function:
+    """:func:`motion_function` (the whole cycle) mapped over ``n`` samples, built once."""
+    key = (robot, gait, n, hips, n_params, swing, ground)
+    try:
+        hash(key)
+    except TypeError:
+        return motion_function(robot, gait, None, hips, n_params, swing, ground).map(n)
+    return _cached_mapped(*key)
+
+
+@lru_cache(maxsize=32)
+def _cached_mapped(
+    robot: Robot,
+    gait: GaitParameters,
+    n: int,
+    hips: Callable[[ca.SX, ca.SX], ca.SX] | None,
+    n_params: int,
+    swing: Callable[[ca.SX, ca.SX], ca.SX] | None,
+    ground: Ground,
+) -> ca.Function:
+    return motion_function(robot, gait, None, hips, n_params, swing, ground).map(n)
+
+
+def _motion_function(
+    robot: Robot,
+    gait: GaitParameters,
+    step: int | None,
+    hips: Callable[[ca.SX, ca.SX], ca.SX] | None,
+    n_params: int,
+    swing: Callable[[ca.SX, ca.SX], ca.SX] | None,
+    ground: Ground,
+) -> ca.Function:
+    """The body of :func:`motion_function` (uncached)."""
     t = ca.SX.sym("t")
     par = ca.SX.sym("p", n_params)
     w = world_trajectories(
@@ -131,6 +182,9 @@ def motion_function(
     out["swing_z"] = ca.SX(swing_z) if isinstance(swing_z, float) else swing_z
     ins, names = ([t], ["t"]) if hips is None and swing is None else ([t, par], ["t", "p"])
     return ca.Function("gait_motion", ins, list(out.values()), names, list(out.keys()))
+
+
+_cached_motion_function = lru_cache(maxsize=32)(_motion_function)
 
 
 @dataclass(frozen=True)
@@ -306,21 +360,36 @@ def analyse(
     """
     robot = robot or models.load(problem.model)
     gait = gait or problem.gait
-    n = samples or problem.samples
-    t = np.arange(n) * gait.cycle_time / n
-    if hips is None:
-        f = motion_function(robot, gait, ground=problem.ground).map(n)
-        out = f(t[None, :])
-    else:
-        fn, params = hips
-        f = motion_function(robot, gait, hips=fn, n_params=len(params), swing=swing, ground=problem.ground).map(n)
-        out = f(t[None, :], np.repeat(np.asarray(params, dtype=float)[:, None], n, axis=1))
-    data = {k: np.array(v).T.squeeze() for k, v in zip(f.name_out(), out)}
-    data["t"] = t
+    data = sample_motion(problem, robot, gait, samples, hips, swing)
     if check:
         check_reachable(robot, problem, data)
     _split_double_support(robot, problem, data, weights, limits)
     return Analysis(problem, robot, gait, data)
+
+
+def sample_motion(
+    problem: Problem,
+    robot: Robot,
+    gait: GaitParameters,
+    samples: int | None = None,
+    hips: tuple[Callable[[ca.SX, ca.SX], ca.SX], np.ndarray] | None = None,
+    swing: Callable[[ca.SX, ca.SX], ca.SX] | None = None,
+) -> dict[str, np.ndarray]:
+    """The outputs of :func:`motion_function` at the samples of :func:`analyse` (``t`` added),
+    before any check or double-support split (arrays (samples, ...))."""
+    n = samples or problem.samples
+    t = np.arange(n) * gait.cycle_time / n
+    ground = problem.ground or Ground()
+    if hips is None:
+        f = _mapped_motion_function(robot, gait, n, None, 0, None, ground)
+        out = f(t[None, :])
+    else:
+        fn, params = hips
+        f = _mapped_motion_function(robot, gait, n, fn, len(params), swing, ground)
+        out = f(t[None, :], np.repeat(np.asarray(params, dtype=float)[:, None], n, axis=1))
+    data = {k: np.array(v).T.squeeze() for k, v in zip(f.name_out(), out)}
+    data["t"] = t
+    return data
 
 
 def _split_double_support(

@@ -25,7 +25,7 @@ import numpy as np
 
 from .. import models
 from ..models import Robot
-from .analysis import Analysis, analyse
+from .analysis import Analysis, analyse, sample_motion
 from .hips import PeriodicHips, com_function, place_hips
 from .preview import PreviewController, PreviewRun, cubic_between
 from .problem import PreviewOptions, Problem
@@ -74,11 +74,11 @@ def com_height(problem: Problem, robot: Robot, z_hips: float, samples: int | Non
     hips at ``z_hips``, the problem's feet."""
     if problem.preview.z_c is not None:
         return float(problem.preview.z_c)
-    a = analyse(problem, robot, samples=samples, check=False)
-    n = len(a.t)
-    hips = np.column_stack([a.data["hips"][:, :2], np.full(n, z_hips)])
-    local = np.vstack([hips.T, np.zeros((6, n)), a.t[None, :]])
-    com = np.array(com_function(robot, problem.gait).map(n)(a.t[None, :], local)[0])
+    d = sample_motion(problem, robot, problem.gait, samples)  # analyse's motion, without its split
+    t, n = d["t"], len(d["t"])
+    hips = np.column_stack([d["hips"][:, :2], np.full(n, z_hips)])
+    local = np.vstack([hips.T, np.zeros((6, n)), t[None, :]])
+    com = np.array(com_function(robot, problem.gait).map(n)(t[None, :], local)[0])
     return float(np.mean(com[2]))
 
 
