@@ -126,6 +126,25 @@ class Splitter:
             {"h": ca.Sparsity.dense(n_x, n_x), "a": ca.Sparsity.dense(self.n_rows, n_x)},
             {"error_on_fail": False, "daqp": {"primal_tol": 1e-12}},
         )
+        # the same QP fed its wrench block only (H_w 6 x 6, A_w n_rows x 6): the slacks' blocks are
+        # constants, so each call converts a few small arrays instead of two dense 66-wide matrices
+        # (what costs most of a call); the QP, its data and its solution are the same
+        H_w, A_w = ca.MX.sym("H_w", 6, 6), ca.MX.sym("A_w", self.n_rows, 6)
+        g, b, ubx = ca.MX.sym("g", n_x), ca.MX.sym("b", self.n_rows), ca.MX.sym("ubx", n_x)
+        H = ca.blockcat(
+            [[H_w, ca.DM.zeros(6, self.n_rows)], [ca.DM.zeros(self.n_rows, 6), ca.DM(1e-6 * np.eye(self.n_rows))]]
+        )
+        lbx = ca.DM(np.concatenate([np.full(6, -np.inf), np.zeros(self.n_rows)]))
+        sol = self.qp(
+            h=H,
+            g=g,
+            a=ca.horzcat(A_w, ca.DM(np.eye(self.n_rows))),  # A w + slack >= b
+            lba=b,
+            uba=ca.DM(np.full(self.n_rows, np.inf)),
+            lbx=lbx,
+            ubx=ubx,
+        )
+        self._qp = ca.Function("split_wrench", [H_w, A_w, g, b, ubx], [sol["x"]])
 
     def solve(
         self, tau0: np.ndarray, J: np.ndarray, W: np.ndarray, p_other: np.ndarray, stance: str, s: float
@@ -150,13 +169,7 @@ class Splitter:
         b = np.concatenate(
             [np.zeros(len(C_o)), -C_s @ W, tau0 - self.limits, -tau0 - self.limits, [lo * W[2]], [-hi * W[2]]]
         )
-        n_x = 6 + self.n_rows
-        H = np.zeros((n_x, n_x))
-        H[:6, :6] = J @ self.W @ J.T + 1e-9 * np.eye(6)
-        H[6:, 6:] = 1e-6 * np.eye(self.n_rows)
-        Ax = np.hstack([A, np.eye(self.n_rows)])  # A w + slack >= b
-        lbx = np.concatenate([np.full(6, -np.inf), np.zeros(self.n_rows)])
-        uba = np.full(self.n_rows, np.inf)
+        H_w = J @ self.W @ J.T + 1e-9 * np.eye(6)  # the slacks': 1e-6 I (self._qp)
         # first with every constraint hard, then with the funnel relaxed, then with everything
         # (a slack that is not free is fixed at 0 and has no cost: it would only upset the solver)
         tau_cost = -J @ self.W @ tau0
@@ -166,10 +179,10 @@ class Splitter:
             penalty[-2:] = FUNNEL_PENALTY if free else 0.0
             g = np.concatenate([tau_cost, penalty])
             ubx = np.concatenate([np.full(6, np.inf), np.zeros(self.n_rows - free), np.full(free, np.inf)])
-            sol = self.qp(h=H, g=g, a=Ax, lba=b, uba=uba, lbx=lbx, ubx=ubx)
-            if self.qp.stats()["success"]:
+            x = self._qp(H_w, A, g, b, ubx)
+            if self._qp.stats()["success"]:
                 break
-        x = np.array(sol["x"]).ravel()
+        x = np.array(x).ravel()
         return x[:6], free == self.n_rows, free >= 2
 
 
