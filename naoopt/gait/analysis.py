@@ -11,6 +11,7 @@ soles (double support).
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
@@ -70,6 +71,15 @@ def motion_function(
     return _cached_motion_function(*key)
 
 
+#: Threads of a mapped evaluation over many samples (each sample is evaluated alone, as serially).
+MAP_THREADS = min(2, os.cpu_count() or 1)
+
+
+def mapped(f: ca.Function, n: int) -> ca.Function:
+    """``f`` mapped over ``n`` samples, on :data:`MAP_THREADS` threads where there are many."""
+    return f.map(n, "thread", MAP_THREADS) if MAP_THREADS > 1 and n >= 64 else f.map(n)
+
+
 def _mapped_motion_function(
     robot: Robot,
     gait: GaitParameters,
@@ -84,7 +94,7 @@ def _mapped_motion_function(
     try:
         hash(key)
     except TypeError:
-        return motion_function(robot, gait, None, hips, n_params, swing, ground).map(n)
+        return mapped(motion_function(robot, gait, None, hips, n_params, swing, ground), n)
     return _cached_mapped(*key)
 
 
@@ -98,7 +108,7 @@ def _cached_mapped(
     swing: Callable[[ca.SX, ca.SX], ca.SX] | None,
     ground: Ground,
 ) -> ca.Function:
-    return motion_function(robot, gait, None, hips, n_params, swing, ground).map(n)
+    return mapped(motion_function(robot, gait, None, hips, n_params, swing, ground), n)
 
 
 def _motion_function(

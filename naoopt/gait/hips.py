@@ -14,7 +14,7 @@ import numpy as np
 from .. import dynamics
 from ..errors import UnreachableError
 from ..models import Robot
-from .analysis import motion_function
+from .analysis import mapped, motion_function
 from .trajectories import GaitParameters, local_quadratic
 
 
@@ -137,7 +137,7 @@ def place_hips(
     t = np.asarray(t, dtype=float)
     n = len(t)
     c, cd, cdd = (np.asarray(x, dtype=float) for x in com)
-    f = com_function(robot, gait).map(n)
+    f = mapped(com_function(robot, gait), n)
     h, hd, hdd = np.column_stack([c, np.full(n, hip_z)]), np.zeros((n, 3)), np.zeros((n, 3))
 
     def ev() -> tuple[np.ndarray, ...]:

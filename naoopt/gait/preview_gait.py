@@ -25,7 +25,7 @@ import numpy as np
 
 from .. import models
 from ..models import Robot
-from .analysis import Analysis, analyse, sample_motion
+from .analysis import Analysis, analyse, mapped, sample_motion
 from .hips import PeriodicHips, com_function, place_hips
 from .preview import PreviewController, PreviewRun, cubic_between
 from .problem import PreviewOptions, Problem
@@ -78,7 +78,7 @@ def com_height(problem: Problem, robot: Robot, z_hips: float, samples: int | Non
     t, n = d["t"], len(d["t"])
     hips = np.column_stack([d["hips"][:, :2], np.full(n, z_hips)])
     local = np.vstack([hips.T, np.zeros((6, n)), t[None, :]])
-    com = np.array(com_function(robot, problem.gait).map(n)(t[None, :], local)[0])
+    com = np.array(mapped(com_function(robot, problem.gait), n)(t[None, :], local)[0])
     return float(np.mean(com[2]))
 
 
