@@ -9,7 +9,12 @@ from __future__ import annotations
 
 import csv
 import json
+import os
+import sys
+import threading
+import traceback
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -81,8 +86,19 @@ def _shade(ax: object, a: Analysis) -> None:
         ax.axvspan(t[i], t[j] + dt, color="0.92", lw=0)  # type: ignore[attr-defined]
 
 
-def plot_all(folder: Path, gaits: dict[str, Analysis]) -> list[str]:
-    """Write every plot of the gaits (overlaid) into ``folder``; returns the file names."""
+def _fork_helper(processes: int | None) -> bool:
+    """Whether :func:`plot_all` draws half of its figures in a forked child: asked for, or by
+    default where fork is safe (POSIX, one thread alive) and there is a second core."""
+    if processes is None:
+        processes = 2 if (os.cpu_count() or 1) > 1 else 1
+    return processes > 1 and hasattr(os, "fork") and threading.active_count() == 1
+
+
+def plot_all(folder: Path, gaits: dict[str, Analysis], processes: int | None = None) -> list[str]:
+    """Write every plot of the gaits (overlaid) into ``folder``; returns the file names.
+
+    ``processes``: 2 draws every other figure in a forked child process at the same time
+    (default where fork is safe and there are two cores), 1 all of them here."""
     # Figures straight from matplotlib.figure on the Agg canvas (no pyplot, no figure manager)
     # and a fixed layout per figure (tight_layout costs two extra draws of every figure).
     from matplotlib import rc_context
@@ -98,12 +114,41 @@ def plot_all(folder: Path, gaits: dict[str, Analysis]) -> list[str]:
                 return fig, fig.subplots(*args, **kwargs)  # type: ignore[arg-type]
 
     first = next(iter(gaits.values()))
-    files = []
+    files: list[str] = []
+    # with a helper process, both build every figure (cheap) and each draws and writes every
+    # other one (the costly part): the child the odd ones
+    sys.stdout.flush()
+    sys.stderr.flush()
+    child = os.fork() if _fork_helper(processes) else None
+    share = None if child is None else (1 if child == 0 else 0)
 
     def save(fig: Figure, name: str, **layout: float) -> None:
-        fig.subplots_adjust(**layout)
-        fig.savefig(folder / name, dpi=90, pil_kwargs={"compress_level": 1})  # fast zlib: a larger file
+        if share is None or len(files) % 2 == share:
+            fig.subplots_adjust(**layout)
+            fig.savefig(folder / name, dpi=90, pil_kwargs={"compress_level": 1})  # fast zlib: a larger file
         files.append(name)
+
+    if child == 0:  # the helper: draw its share and leave at once (no cleanup of the parent's state)
+        code = 1
+        try:
+            _figures(folder, gaits, first, plt, save)
+            code = 0
+        except BaseException:
+            traceback.print_exc()
+        finally:
+            sys.stderr.flush()
+            os._exit(code)
+    try:
+        _figures(folder, gaits, first, plt, save)
+    finally:
+        if child:
+            _, status = os.waitpid(child, 0)
+    if child and status != 0:
+        raise RuntimeError(f"plot_all: the helper process drawing every other figure failed (status {status})")
+    return files
+
+
+def _figures(folder: Path, gaits: dict[str, Analysis], first: Analysis, plt: Any, save: Any) -> None:
 
     for fig_no, (key, unit, what) in ((2, ("q", "rad", "joint angles")), (5, ("tau", "N m", "joint torques"))):
         for k, (stem, title, joints) in enumerate(GROUPS):
@@ -203,4 +248,3 @@ def plot_all(folder: Path, gaits: dict[str, Analysis]) -> list[str]:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     save(fig, "feet.png", left=0.055, right=0.988, bottom=0.13, top=0.919, wspace=0.14)
-    return files
