@@ -309,11 +309,13 @@ def test_point_files_read_back_as_their_problem(grid_sweep):
     assert tomllib.loads(toml_text(data)) == data
 
 
-def test_compiled_libraries_are_one_per_gait_and_installed_once(tmp_path, monkeypatch):
+def test_compiled_libraries_are_one_per_model_and_installed_once(tmp_path, monkeypatch):
+    """Hip heights, limits and gaits (the library's 9 step lengths and times) share the model's kernel."""
     posture = load_sweep(known.PROBLEMS / "posture_sweep_v5.toml")
-    assert posture.compiled and len(set(_compiled_keys(list(posture.points)).values())) == 1
+    assert posture.compiled and set(_compiled_keys(list(posture.points)).values()) == {"nao_v5"}
     lib = load_sweep(known.PROBLEMS / "library_v5.toml")
-    assert len(set(_compiled_keys(list(lib.points)).values())) == 9
+    assert len({p.problem.gait for p in lib.points}) == 9
+    assert set(_compiled_keys(list(lib.points)).values()) == {"nao_v5"}
     monkeypatch.setenv("NAOOPT_CACHE", str(tmp_path))
     install_library(("nlp-x.so", b"first"))
     install_library(("nlp-x.so", b"second"))
