@@ -117,7 +117,13 @@ def _optimise(args: argparse.Namespace) -> int:
     from .results.pipeline import run_optimise, table
 
     summary, target, ok = run_optimise(
-        args.problem, args.out, quiet=args.quiet, jit=args.jit or None, evaluator=args.evaluator, verbose=args.verbose
+        args.problem,
+        args.out,
+        quiet=args.quiet,
+        jit=args.jit or None,
+        evaluator=args.evaluator,
+        verbose=args.verbose,
+        method=args.method,
     )
     print(table(summary))
     if not ok:
@@ -288,6 +294,12 @@ def build_parser() -> argparse.ArgumentParser:
         "casadi: CasADi's virtual machine and exact Hessian (the reference, ~10x slower)",
     )
     o.add_argument("--compiled", action="store_true", help="the default now (kept for scripts): --evaluator compiled")
+    o.add_argument(
+        "--method",
+        choices=["sqp", "ipopt"],
+        default="sqp",
+        help="the first round's solver: the Gauss-Newton SQP (default; IPOPT where it does not converge) or IPOPT",
+    )
     o.add_argument("--jit", action="store_true", help="let CasADi compile the whole NLP (impractical: > 10 min)")
     o.set_defaults(func=_optimise)
     sw = sub.add_parser("sweep", help="optimise every point of a sweep file on a Dask cluster (resumable by key)")

@@ -418,13 +418,25 @@ def test_the_working_set_reaches_the_full_problems_optimum(problem, paper_robot,
 
 
 def test_ipopt_log_keeps_the_iteration_lines_only(problem, paper_robot, capsys):
-    optimise(problem, robot=paper_robot)
+    optimise(problem, robot=paper_robot, method="ipopt")
     out = capsys.readouterr().out
     assert "iter    objective" in out and "\n   1  " in out
     assert "This is Ipopt" not in out and "Number of Iterations" not in out and "EXIT" not in out
-    optimise(problem, robot=paper_robot, verbose=True)
+    optimise(problem, robot=paper_robot, method="ipopt", verbose=True)
     out = capsys.readouterr().out
     assert "Number of Iterations" in out and "EXIT: Optimal Solution Found" in out
+    r = optimise(problem, robot=paper_robot)  # the default: the SQP prints a table of its own
+    out = capsys.readouterr().out
+    assert all(x["method"] == "sqp" for x in r.stats["rounds"])
+    assert out.count("(Gauss-Newton SQP)") == len(r.stats["rounds"]) and "This is Ipopt" not in out
+
+
+def test_sqp_and_ipopt_first_reach_one_optimum(problem, paper_robot, solved):
+    ip = optimise(problem, quiet=True, robot=paper_robot, method="ipopt")
+    assert ip.success and ip.stats["rounds"][0]["method"] == "ipopt"
+    assert solved.stats["rounds"][0]["method"] == "sqp"
+    assert solved.objective == pytest.approx(ip.objective, rel=1e-6)
+    assert np.max(np.abs(solved.params - ip.params)) < 1e-5
 
 
 def test_an_unknown_evaluator_is_refused(problem):
@@ -432,3 +444,5 @@ def test_an_unknown_evaluator_is_refused(problem):
         optimise(problem, evaluator="jit")
     with pytest.raises(InputError, match="compiled"):
         optimise(problem, evaluator="casadi", compiled=True)
+    with pytest.raises(InputError, match="method"):
+        optimise(problem, method="newton")

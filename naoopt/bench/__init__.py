@@ -219,18 +219,28 @@ def bench_optimise(
             f"  {label}: {st['return_status']}, {st['iter_count']:3d} it, solve {time.perf_counter() - t0:6.3f} s, "
             f"objective {float(sol['f']):.7f}"
         )
+    from ..optimise import sqp
+
+    lbg, ubg, _ = b.bounds()
+    t0 = time.perf_counter()
+    r = sqp.solve(b.layout, robot, b.data(), x0, lbg, ubg)
+    lines.append(
+        f"  Gauss-Newton SQP + DAQP: {r.status}, {r.iterations:3d} it, solve {time.perf_counter() - t0:6.3f} s, "
+        f"objective {r.f:.7f} (cold, from the same start)"
+    )
     try:
         lines.append("  " + _sqp(b, robot, x0))
     except Exception as exc:  # a solver CasADi ships but that does not take this NLP: reported, not fatal
-        lines.append(f"  sqpmethod + qpOASES   : failed: {str(exc).splitlines()[0][:160]}")
+        lines.append(f"  sqpmethod + qpOASES    : failed: {str(exc).splitlines()[0][:160]}")
+    lines.append("  fatrop                 : not applicable (it needs a stage-wise OCP; the torso's knots are global)")
     lines.append(f"4. re-planning at {n_variants} samples: {replans} step-length changes of +-1 cm, warm-started")
     t0 = time.perf_counter()
     planner = Planner(problem, robot)
     first = time.perf_counter() - t0
     L0 = planner.problem.gait.step_length
     times, its, solves, ok = [], [], [], 0
-    for k in range(replans):
-        r = planner.replan(step_length=L0 + (0.01 if k % 2 == 0 else -0.01))
+    for k in range(replans):  # each a 1 cm change: L0 + 1 cm, L0, L0 + 1 cm, ...
+        r = planner.replan(step_length=L0 + (0.01 if k % 2 == 0 else 0.0))
         times.append(r.stats["t_replan"])
         solves.append(r.wall_time)
         its.append(r.iterations)
@@ -248,26 +258,25 @@ def bench_optimise(
 
 
 def _sqp(b: object, robot: Robot, x0: np.ndarray) -> str:
-    """CasADi's sqpmethod with qpOASES on the compiled NLP (every row)."""
+    """CasADi's sqpmethod with qpOASES on the NLP with CasADi's evaluator (exact AD Hessian: the
+    method takes no custom derivative functions), every row."""
     import casadi as ca
 
     from ..optimise import library
-    from ..optimise.compiled import derivatives
     from ..optimise.layout import graph
 
     lay = b.layout  # type: ignore[attr-defined]
     x, P = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", lay.n_p)
-    fns = library.functions(robot)
+    fns = library.symbolic(robot)
     f, g = graph(lay, (fns["nlp_y0"], fns["nlp_y1"]), x, P)
-    opts = {**derivatives(lay, fns, g.shape[0]), "qpsol": "qpoases", "print_time": False, "print_header": False,
-            "print_iteration": False, "qpsol_options": {"printLevel": "none", "error_on_fail": False},
-            "max_iter": 100, "calc_lam_p": False, "calc_lam_x": False}  # fmt: skip
+    opts = {"qpsol": "qpoases", "print_time": False, "print_header": False, "print_iteration": False,
+            "qpsol_options": {"printLevel": "none", "error_on_fail": False}, "max_iter": 50}  # fmt: skip
     S = ca.nlpsol("sqp", "sqpmethod", {"x": x, "p": P, "f": f, "g": g}, opts)
     lbg, ubg, _ = b.bounds()  # type: ignore[attr-defined]
     t0 = time.perf_counter()
     sol = S(x0=x0, p=b.data(), lbg=lbg, ubg=ubg)  # type: ignore[attr-defined]
     st = S.stats()
     return (
-        f"sqpmethod + qpOASES   : {st['return_status']}, {st['iter_count']:3d} it, solve "
+        f"sqpmethod + qpOASES    : {st['return_status']}, {st['iter_count']:3d} it, solve "
         f"{time.perf_counter() - t0:6.3f} s, objective {float(sol['f']):.7f}"
     )

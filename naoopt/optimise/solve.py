@@ -34,6 +34,8 @@ from .result import Result
 from .settings import Settings
 
 EVALUATORS = ("compiled", "casadi")
+#: The first round's method: the Gauss-Newton SQP, or IPOPT.
+METHODS = ("sqp", "ipopt")
 #: IPOPT's iteration table (its header and rows): what the log keeps unless verbose.
 _ITERATION = re.compile(r"^\s*(iter\s+objective|\d+[rR]?\s+[-+0-9.eE]+\s)")
 _SOLVERS: OrderedDict[tuple[object, ...], ca.Function] = OrderedDict()
@@ -180,6 +182,7 @@ def optimise(
     evaluator: str | None = None,
     verbose: bool = False,
     working_set: bool = True,
+    method: str = "sqp",
 ) -> Result:
     """Solve the problem's NLP from the paper's torso splines, or the preview gait's hips.
 
@@ -198,7 +201,12 @@ def optimise(
             iteration lines.
         working_set: Solve with a working set of rows (:mod:`~naoopt.optimise.working_set`);
             False: every row in one NLP (the same optimum, more work per iteration).
+        method: ``"sqp"`` (default: the Gauss-Newton SQP, :mod:`~naoopt.optimise.sqp`, IPOPT taking
+            over where it does not converge) or ``"ipopt"`` for the first round; the ``casadi``
+            evaluator runs IPOPT.
     """
+    if method not in METHODS:
+        raise InputError("method", " or ".join(repr(m) for m in METHODS), repr(method))
     ev = evaluator_of(evaluator, compiled)
     t_build = time.perf_counter()
     b = Builder(problem, robot, settings)
@@ -212,7 +220,7 @@ def optimise(
     p0 = b.start(torso0)
     log = "quiet" if quiet else "verbose" if verbose else "iterations"
     return solve(b, p0, ev, log, keep=None if working_set else np.arange(len(b.bounds()[0])),
-                 jit=use_jit, expand=expand, t_build=t_build)  # fmt: skip
+                 jit=use_jit, expand=expand, t_build=t_build, first=method)  # fmt: skip
 
 
 def _layout(b: Builder, keep: np.ndarray | None, known: dict[object, Layout]) -> tuple[Layout, np.ndarray]:
@@ -279,7 +287,8 @@ def solve(
         t0 = time.perf_counter()
         st: dict[str, object] = {}
         if method == "sqp":
-            r = sqp.solve(lay, b.robot, P, x, lbg[keep], ubg[keep], lbx, ubx, lam_g[keep])
+            r = sqp.solve(lay, b.robot, P, x, lbg[keep], ubg[keep], lbx, ubx, lam_g[keep],
+                          None if log == "quiet" else print)  # fmt: skip
             if r.success:
                 x, lam_x = r.x, r.lam_x
                 lam_g = np.zeros(len(lbg))

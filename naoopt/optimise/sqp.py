@@ -22,6 +22,7 @@ falls back to IPOPT.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -36,6 +37,7 @@ MAX_ITER = 40
 STEP_TOL = 2e-6
 REACH = 2.0
 BIG = 1e30  # DAQP's stand-in for an infinite bound
+FEASIBLE = 1e-8  # the largest violation of a held row at an answer (the rows' own units)
 
 
 @dataclass
@@ -108,8 +110,11 @@ def solve(
     lbx: np.ndarray | None = None,
     ubx: np.ndarray | None = None,
     lam_g: np.ndarray | None = None,
+    printer: Callable[[str], None] | None = None,
 ) -> SqpResult:
-    """Run the SQP on layout ``lay`` with numbers ``P`` from ``x0`` (see the module docstring)."""
+    """Run the SQP on layout ``lay`` with numbers ``P`` from ``x0`` (see the module docstring);
+    ``printer`` gets a header and a line per iteration (objective, largest violation, step, QP rows,
+    step length), as IPOPT's iteration table does."""
     import daqp
 
     step = _step((lay.key(), robot.parameter_hash), lay, robot)
@@ -126,6 +131,9 @@ def solve(
     last = np.inf
     f, grad, g, J, H = step(x, P)
     qp_rows: list[int] = []
+    if printer:
+        printer("iter    objective    inf_pr   ||d||   qp rows  alpha  (Gauss-Newton SQP)")
+        printer(f"{0:4d}  {f:.7e} {float(np.max(_violation(g, lbg, ubg), initial=0.0)):.2e}")
     for it in range(1, MAX_ITER + 1):
         slack = np.minimum(g - lbg, ubg - g)
         # the rows the last step moved to within REACH times its own move of their bound (first: the
@@ -163,11 +171,14 @@ def solve(
                 break
             t *= 0.5
         x, f, grad, g, J, H = xt, ft, gradt, gt, Jt, Ht
-        rate = min(0.9, float(np.max(np.abs(t * d))) / last) if np.isfinite(last) and last > 0 else 0.9
-        d_last = t * d
-        last = float(np.max(np.abs(d_last)))
+        full = float(np.max(np.abs(d)))  # the QP's step: what convergence is judged on (not a shortened one)
+        rate = min(0.9, full / last) if np.isfinite(last) and last > 0 else 0.9
+        d_last, last = t * d, full
         # linear convergence: what is left is about rate / (1 - rate) of the last step
-        if rate / (1.0 - rate) * last <= STEP_TOL * (1.0 + float(np.max(np.abs(x)))):
-            ok = float(np.max(_violation(g, lbg, ubg), initial=0.0)) <= 1e-8
-            return SqpResult(x, lam, lam_x, f, it, ok, "Solve_Succeeded" if ok else "Infeasible_Step", qp_rows)
+        if printer:
+            viol = float(np.max(_violation(g, lbg, ubg), initial=0.0))
+            printer(f"{it:4d}  {f:.7e} {viol:.2e} {full:.2e} {rows.size:8d}  {t:.2e}")
+        small = t == 1.0 and rate / (1.0 - rate) * last <= STEP_TOL * (1.0 + float(np.max(np.abs(x))))
+        if small and float(np.max(_violation(g, lbg, ubg), initial=0.0)) <= FEASIBLE:
+            return SqpResult(x, lam, lam_x, f, it, True, "Solve_Succeeded", qp_rows)
     return SqpResult(x, lam, lam_x, f, MAX_ITER, False, "Maximum_Iterations_Exceeded", qp_rows)

@@ -122,10 +122,18 @@ def run_optimise(
     compiled: bool | None = None,
     evaluator: str | None = None,
     verbose: bool = False,
+    method: str = "sqp",
 ) -> tuple[dict, Path, bool]:
     """``naoopt optimise``: returns (summary, folder written, success)."""
     return optimise_problem(
-        load_problem(problem_path), out, quiet=quiet, jit=jit, compiled=compiled, evaluator=evaluator, verbose=verbose
+        load_problem(problem_path),
+        out,
+        quiet=quiet,
+        jit=jit,
+        compiled=compiled,
+        evaluator=evaluator,
+        verbose=verbose,
+        method=method,
     )
 
 
@@ -137,6 +145,7 @@ def optimise_problem(
     compiled: bool | None = None,
     evaluator: str | None = None,
     verbose: bool = False,
+    method: str = "sqp",
 ) -> tuple[dict, Path, bool]:
     """What ``naoopt optimise`` does, for a problem already read (e.g. a sweep's point): writes
     ``out/<problem.name>/`` (or ``<name>.failed/``) and returns (summary, folder written, success)."""
@@ -154,6 +163,7 @@ def optimise_problem(
         preview=start[0] if start else None,
         evaluator=evaluator,
         verbose=verbose,
+        method=method,
     )
     opt = analysis.analyse(
         problem, robot, check=False, weights=settings.weights, limits=settings.torque_limits, **result.motion()
