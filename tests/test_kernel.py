@@ -56,7 +56,7 @@ def test_kernel_matches_the_analysis_at_the_samples(case):
         np.testing.assert_allclose(y[Y["wrench"] : Y["wrench"] + 6].T, a.data["wrench"][idx], atol=1e-9)
 
 
-def test_jacobian_and_gradient_against_central_differences(case):
+def test_jacobian_against_central_differences(case):
     _, b = case
     rng = np.random.default_rng(3)
     x = b.start()
@@ -68,9 +68,7 @@ def test_jacobian_and_gradient_against_central_differences(case):
         loc = L[:, i].copy()
         loc[18:24] = rng.normal(0, [1, 1, 5, 0.1, 0.1, 0.05])  # a wrench, also at single-support samples
         y, J = (np.array(v) for v in f[f"nlp_j{step}"](loc, a))
-        c, dc = (np.array(v).ravel() for v in f[f"nlp_c{step}"](loc, a))
-        assert c[0] == pytest.approx(float(y[Y["cost"], 0]), rel=1e-14)
-        np.testing.assert_allclose(dc, J[Y["cost"]], rtol=1e-12, atol=1e-12)
+        np.testing.assert_array_equal(y.ravel(), np.array(f[f"nlp_y{step}"](loc, a)).ravel())
         h = 1e-6
         for k, d in enumerate(kernel.DIRS):
             e = np.zeros(kernel.N_L)
@@ -109,7 +107,7 @@ def test_committed_kernel_sources_are_fresh_and_compiled_equals_symbolic(name):
     loc = np.concatenate([[-0.01, 0.05, 0.22], rng.normal(0, 0.1, 6), [0.02, 0.1, 0.01], rng.normal(0, 0.1, 6),
                           rng.normal(0, 1, 6)])  # fmt: skip
     a = kernel.constants((0.3, -0.2, -9.8), np.eye(3), tuple(rng.uniform(0.5, 2, 12)), "torque", 1e-3)
-    for key in ("nlp_y0", "nlp_j1", "nlp_c0"):
+    for key in ("nlp_y0", "nlp_j1"):
         for got, want in zip(compiled[key].call([loc, a]), symbolic[key].call([loc, a])):
             np.testing.assert_allclose(np.array(got), np.array(want), rtol=1e-12, atol=1e-12)
     J = np.array(symbolic["nlp_j0"](loc, a)[1])

@@ -1,13 +1,13 @@
 """The kernel as compiled C: one library per model, generated once, committed, compiled on first use.
 
 ``generate(robot, folder)`` writes one C file per kernel function (:mod:`~naoopt.optimise.kernel`:
-``nlp_y0/1`` the outputs, ``nlp_j0/1`` with their Jacobian, ``nlp_c0/1`` the cost and its gradient
-by reverse AD, ``nlp_gn`` the Gauss-Newton block) and a ``manifest.json``. For the built-in models
-they are committed under ``codegen/nlp/<model>/`` (``naoopt codegen --nlp --model <model>``).
-:func:`functions` compiles them on first use into the cache (the files in parallel, one gcc per
-core, ``-O1``: -O2 takes four times as long and runs no faster here) and loads them. A model
-without committed sources, or whose sources are stale (generated from other kernel code or other
-model parameters), has them generated into the cache first.
+``nlp_y0/1`` the outputs, ``nlp_j0/1`` with their Jacobian, ``nlp_gn`` the Gauss-Newton block)
+and a ``manifest.json``. For the built-in models they are committed under ``codegen/nlp/<model>/``
+(``naoopt codegen --nlp --model <model>``). :func:`functions` compiles them on first use into the
+cache (the files in parallel, one gcc per core, ``-O1``: -O2 takes four times as long and runs no
+faster here) and loads them. A model without committed sources, or whose sources are stale
+(generated from other kernel code or other model parameters), has them generated into the cache
+first.
 
 Nothing in the library depends on the gait, the feet, the knots, the weights, the limits or the
 ground: those are inputs (see :mod:`~naoopt.optimise.kernel`), so every problem of a model shares it.
@@ -58,12 +58,7 @@ def kernel_functions(robot: Robot) -> list[ca.Function]:
     """The kernel's functions as CasADi builds them (symbolic, evaluated by its virtual machine)."""
     out = []
     for step in (0, 1):
-        y = kernel.sample(robot, step)
-        loc, a = ca.SX.sym("l", kernel.N_L), ca.SX.sym("a", kernel.N_A)
-        c = y(loc, a)[-1]
-        grad = ca.gradient(c, loc)[list(kernel.DIRS)]
-        cost = ca.Function(f"nlp_c{step}", [loc, a], [c, grad], ["l", "a"], ["c", "grad"], {"cse": True})
-        out += [y, kernel.jacobian(robot, step), cost]
+        out += [kernel.sample(robot, step), kernel.jacobian(robot, step)]
     return [*out, kernel.gauss_newton()]
 
 

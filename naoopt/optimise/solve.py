@@ -99,6 +99,11 @@ WARM = {
     "warm_start_mult_bound_push": 1e-9,
     "mu_init": 1e-6,
 }
+#: The SQP (its dense QP: DAQP factors the n x n Hessian, O(n^3)) runs up to this many variables;
+#: IPOPT's sparse KKT above. Measured on paper_walk_v5: at 200 samples (258 variables, most of
+#: them the double-support wrenches) the whole solve takes 0.24-0.27 s against 0.47 s with IPOPT
+#: first; at 400 samples (498) 1.2 s, 1.0 s of it in DAQP, against 2.4 s with IPOPT's rounds.
+SQP_MAX_VARIABLES = 1000
 #: Rounds of the working set before a solve gives up adding rows.
 MAX_ROUNDS = 8
 #: A row outside the working set joins it when violated by more than this: the dropped rows hold
@@ -283,7 +288,8 @@ def solve(
     tol = max(1e-6, 10 * b.settings.tol)
     for k in range(MAX_ROUNDS):
         lay, P = _layout(b, keep, known)
-        method = "sqp" if evaluator == "compiled" and (k > 0 or first == "sqp") else "ipopt"
+        dense_ok = lay.n_x <= SQP_MAX_VARIABLES  # the SQP's QP is dense: its cost grows as n^3
+        method = "sqp" if evaluator == "compiled" and dense_ok and (k > 0 or first == "sqp") else "ipopt"
         t0 = time.perf_counter()
         st: dict[str, object] = {}
         if method == "sqp":

@@ -18,6 +18,7 @@ import casadi as ca
 import numpy as np
 
 from ..gait import EPS, GaitParameters
+from .torso import hermite
 
 
 def _hermite(s: ca.SX, h: float, a: tuple[ca.SX, ca.SX], b: tuple[ca.SX, ca.SX]) -> ca.SX:
@@ -83,13 +84,7 @@ class SwingSpline:
         k = np.clip(np.searchsorted(kn, tau, side="right") - 1, 0, K - 1)
         h = kn[k + 1] - kn[k]
         u = (tau - kn[k]) / h
-        H = np.stack(
-            [
-                [2 * u**3 - 3 * u**2 + 1, h * (u**3 - 2 * u**2 + u), -2 * u**3 + 3 * u**2, h * (u**3 - u**2)],
-                [(6 * u**2 - 6 * u) / h, 3 * u**2 - 4 * u + 1, (-6 * u**2 + 6 * u) / h, 3 * u**2 - 2 * u],
-                [(12 * u - 6) / h**2, (6 * u - 4) / h, (-12 * u + 6) / h**2, (6 * u - 2) / h],
-            ]
-        )
+        H = hermite(u, h)
         n = len(ts)
         B = np.zeros((n, 3, 2, n_params))
         c = np.zeros((n, 3, 2))

@@ -13,6 +13,19 @@ from ..gait import GaitParameters, Problem
 from .settings import Settings
 
 
+def hermite(u: np.ndarray, h: np.ndarray) -> np.ndarray:
+    """The cubic Hermite basis on pieces of length ``h`` at the fractions ``u``: (derivative 0-2,
+    basis, time), the bases weighting the start value, start slope, end value and end slope, the
+    derivatives with respect to time (the slopes' bases carry the factor h)."""
+    return np.stack(
+        [
+            [2 * u**3 - 3 * u**2 + 1, h * (u**3 - 2 * u**2 + u), -2 * u**3 + 3 * u**2, h * (u**3 - u**2)],
+            [(6 * u**2 - 6 * u) / h, 3 * u**2 - 4 * u + 1, (-6 * u**2 + 6 * u) / h, 3 * u**2 - 2 * u],
+            [(12 * u - 6) / h**2, (6 * u - 4) / h, (-12 * u + 6) / h**2, (6 * u - 2) / h],
+        ]
+    )
+
+
 @dataclass(frozen=True)
 class TorsoSpline:
     """Cubic Hermite torso over one step, mirrored into the next (see the module docstring).
@@ -71,14 +84,7 @@ class TorsoSpline:
         k = np.clip(np.searchsorted(kn, tau, side="right") - 1, 0, K - 1)  # the piece (as if_else picks it)
         h = kn[k + 1] - kn[k]
         u = (tau - kn[k]) / h
-        # the Hermite polynomials (value, slope-weighted) at u, and their first and second derivatives in tau
-        H = np.stack(
-            [
-                [2 * u**3 - 3 * u**2 + 1, h * (u**3 - 2 * u**2 + u), -2 * u**3 + 3 * u**2, h * (u**3 - u**2)],
-                [(6 * u**2 - 6 * u) / h, 3 * u**2 - 4 * u + 1, (-6 * u**2 + 6 * u) / h, 3 * u**2 - 2 * u],
-                [(12 * u - 6) / h**2, (6 * u - 4) / h, (-12 * u + 6) / h**2, (6 * u - 2) / h],
-            ]
-        )  # (derivative, basis, time)
+        H = hermite(u, h)
         n = len(ts)
         B = np.zeros((n, 3, 3, self.n_params))  # time, derivative, axis, parameter
         c = np.zeros((n, 3, 3))
