@@ -175,7 +175,9 @@ def data(builder: object, lay: Layout) -> np.ndarray:
         B, c = b.kernel_basis(s)  # type: ignore[attr-defined]
         R = b.rows(s)  # type: ignore[attr-defined]
         parts += [_nonzeros(lay.basis[s], B, f"basis of step {s}"), c]
-        parts += [_nonzeros(lay.rows[s], b.rows_csr(s)[k], f"constraint rows of step {s}"), R.offset[k]]  # type: ignore[attr-defined]
+        S = b.rows_csr(s)  # type: ignore[attr-defined]
+        S = S if len(k) == S.shape[0] else S[k]  # all rows: no copy
+        parts += [_nonzeros(lay.rows[s], S, f"constraint rows of step {s}"), R.offset[k]]
     A, c = b.path_rows[:2]  # type: ignore[attr-defined]
     parts += [b.kernel_constants(), _nonzeros(lay.path, A[k2], "path rows"), c[k2], [b.dt]]  # type: ignore[attr-defined]
     return np.concatenate([np.asarray(p, dtype=float).ravel() for p in parts])

@@ -100,13 +100,20 @@ def rows(builder: object, step: int) -> Rows:
             share = np.vstack([ez @ w - lo_s * (ez @ W), hi_s * (ez @ W) - ez @ w])
             add(share, np.zeros(2), np.zeros(2), np.full(2, np.inf), ["load transfer"] * 2, ti)
     rr, cc, vv, row0 = [], [], [], 0
+    fixed_S = fixed[0][0]
+    fr, fc = np.nonzero(fixed_S)  # the rows every sample has: their pattern once
+    fv = fixed_S[fr, fc]
     for i, blk in enumerate(blocks):  # block diagonal: sample i's rows on its own N_Y outputs
-        M = np.vstack(blk)
-        r, c = np.nonzero(M)
-        rr.append(r + row0)
-        cc.append(c + i * N_Y)
-        vv.append(M[r, c])
-        row0 += M.shape[0]
+        for M in blk:
+            if M is fixed_S:
+                r, c, v = fr, fc, fv
+            else:
+                r, c = np.nonzero(M)
+                v = M[r, c]
+            rr.append(r + row0)
+            cc.append(c + i * N_Y)
+            vv.append(v)
+            row0 += M.shape[0]
     shape = (row0, N_Y * len(blocks))
     S = sps.csr_matrix((np.concatenate(vv), (np.concatenate(rr), np.concatenate(cc))), shape=shape)
     return Rows(S, np.concatenate(off), np.concatenate(lo), np.concatenate(up), labels)
