@@ -292,16 +292,18 @@ def solve(
         method = "sqp" if evaluator == "compiled" and dense_ok and (k > 0 or first == "sqp") else "ipopt"
         t0 = time.perf_counter()
         st: dict[str, object] = {}
+        sqp_iterations = 0
         if method == "sqp":
             r = sqp.solve(lay, b.robot, P, x, lbg[keep], ubg[keep], lbx, ubx, lam_g[keep],
                           None if log == "quiet" else print)  # fmt: skip
+            sqp_iterations = r.iterations
             if r.success:
                 x, lam_x = r.x, r.lam_x
                 lam_g = np.zeros(len(lbg))
                 lam_g[keep] = r.lam_g
                 st = {"iter_count": r.iterations, "return_status": r.status, "success": True}
             else:
-                method = f"ipopt (after the sqp: {r.status})"
+                method = f"ipopt (after {r.iterations} sqp iterations: {r.status})"
         if not st:
             warm_start = bool(warm) and k == 0  # a later round starts from the last point, its multipliers anew
             S = solver(lay, b.robot, b.settings, evaluator, log == "quiet", jit, expand, WARM if warm_start else None)
@@ -315,6 +317,7 @@ def solve(
             with ipopt_log(log):
                 sol = S(**args)
             st = dict(S.stats())
+            st["iter_count"] = int(st["iter_count"]) + (sqp_iterations if method.startswith("ipopt (after") else 0)
             x = np.array(sol["x"]).ravel()
             lam_g = np.zeros(len(lbg))
             lam_g[keep] = np.array(sol["lam_g"]).ravel()
