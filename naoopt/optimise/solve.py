@@ -295,7 +295,7 @@ def solve(
         sqp_iterations = 0
         if method == "sqp":
             r = sqp.solve(lay, b.robot, P, x, lbg[keep], ubg[keep], lbx, ubx, lam_g[keep],
-                          None if log == "quiet" else print)  # fmt: skip
+                          None if log == "quiet" else print, b.settings.max_iter)  # fmt: skip
             sqp_iterations = r.iterations
             if r.success:
                 x, lam_x = r.x, r.lam_x
@@ -303,7 +303,7 @@ def solve(
                 lam_g[keep] = r.lam_g
                 st = {"iter_count": r.iterations, "return_status": r.status, "success": True}
             else:
-                method = f"ipopt (after {r.iterations} sqp iterations: {r.status})"
+                method = f"ipopt (after the sqp: {r.status})"
         if not st:
             warm_start = bool(warm) and k == 0  # a later round starts from the last point, its multipliers anew
             S = solver(lay, b.robot, b.settings, evaluator, log == "quiet", jit, expand, WARM if warm_start else None)
@@ -317,7 +317,6 @@ def solve(
             with ipopt_log(log):
                 sol = S(**args)
             st = dict(S.stats())
-            st["iter_count"] = int(st["iter_count"]) + (sqp_iterations if method.startswith("ipopt (after") else 0)
             x = np.array(sol["x"]).ravel()
             lam_g = np.zeros(len(lbg))
             lam_g[keep] = np.array(sol["lam_g"]).ravel()
@@ -326,8 +325,16 @@ def solve(
         f_all, g = (np.array(v).ravel() for v in rows(x, P_all))
         viol = np.maximum(lbg - g, g - ubg)
         new = np.setdiff1d(np.flatnonzero(~(viol <= GROW)), keep)
-        rounds.append({"rows": int(len(keep)), "method": method, "iterations": int(st["iter_count"]),  # type: ignore[call-overload]
-                       "status": st["return_status"], "added": int(len(new))})  # fmt: skip
+        rounds.append(
+            {
+                "rows": int(len(keep)),
+                "method": method,
+                "iterations": int(st["iter_count"]),  # type: ignore[call-overload]
+                "status": st["return_status"],
+                "added": int(len(new)),
+                "sqp_iterations": sqp_iterations,
+            }
+        )
         for name, v in st.items():
             if name.startswith(("t_wall_", "t_proc_", "n_call_")):
                 stats[name] = stats.get(name, 0) + v

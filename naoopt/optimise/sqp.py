@@ -111,10 +111,11 @@ def solve(
     ubx: np.ndarray | None = None,
     lam_g: np.ndarray | None = None,
     printer: Callable[[str], None] | None = None,
+    max_iter: int = MAX_ITER,
 ) -> SqpResult:
     """Run the SQP on layout ``lay`` with numbers ``P`` from ``x0`` (see the module docstring);
     ``printer`` gets a header and a line per iteration (objective, largest violation, step, QP rows,
-    step length), as IPOPT's iteration table does."""
+    step length), as IPOPT's iteration table does; ``max_iter`` caps the iterations (at ``MAX_ITER``)."""
     import daqp
 
     step = _step((lay.key(), robot.parameter_hash), lay, robot)
@@ -134,7 +135,8 @@ def solve(
     if printer:
         printer("iter    objective    inf_pr   ||d||   qp rows  alpha  (Gauss-Newton SQP)")
         printer(f"{0:4d}  {f:.7e} {float(np.max(_violation(g, lbg, ubg), initial=0.0)):.2e}")
-    for it in range(1, MAX_ITER + 1):
+    max_iter = min(MAX_ITER, max_iter)
+    for it in range(1, max_iter + 1):
         slack = np.minimum(g - lbg, ubg - g)
         # the rows the last step moved to within REACH times its own move of their bound (first: the
         # active and the violated ones)
@@ -181,4 +183,4 @@ def solve(
         small = t == 1.0 and rate / (1.0 - rate) * last <= STEP_TOL * (1.0 + float(np.max(np.abs(x))))
         if small and float(np.max(_violation(g, lbg, ubg), initial=0.0)) <= FEASIBLE:
             return SqpResult(x, lam, lam_x, f, it, True, "Solve_Succeeded", qp_rows)
-    return SqpResult(x, lam, lam_x, f, MAX_ITER, False, "Maximum_Iterations_Exceeded", qp_rows)
+    return SqpResult(x, lam, lam_x, f, max_iter, False, "Maximum_Iterations_Exceeded", qp_rows)
