@@ -295,7 +295,7 @@ def solve(
         sqp_iterations = 0
         if method == "sqp":
             r = sqp.solve(lay, b.robot, P, x, lbg[keep], ubg[keep], lbx, ubx, lam_g[keep],
-                          None if log == "quiet" else print, b.settings.max_iter)  # fmt: skip
+                          None if log == "quiet" else print, b.settings.max_iter, b.n_motion)  # fmt: skip
             sqp_iterations = r.iterations
             if r.success:
                 x, lam_x = r.x, r.lam_x

@@ -26,6 +26,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.linalg as sla
 import scipy.sparse as sps
 
 from ..models import Robot
@@ -96,6 +97,71 @@ def _step(key: tuple[object, ...], lay: Layout, robot: Robot) -> _Step:
     return _STEPS[key]
 
 
+class _Factor:
+    """H = L L^T for a Hessian whose last variables come in independent 6 x 6 blocks (the split's
+    wrenches: a sample's wrench meets only its own sample's rows and cost), the blocks eliminated
+    first: O(blocks) work, where a dense Cholesky is O(n^3). With it the QP becomes a least-distance
+    problem, ``min 1/2 |z|^2 + v^T z  s.t.  bl <= A L^-T z <= bu``, ``d = L^-T z``, whose identity
+    Hessian DAQP takes at no cost (measured: 0.9 ms of setup at 498 variables against 41 ms)."""
+
+    def __init__(self, H: np.ndarray, n_global: int) -> None:
+        n, ng = H.shape[0], n_global
+        nb = (n - ng) // 6
+        self.ng, self.nb = ng, nb
+        i = np.arange(nb)
+        blocks = H[ng:, ng:].reshape(nb, 6, nb, 6)[i, :, i, :]
+        self.Lw = np.linalg.cholesky(blocks)  # (nb, 6, 6), lower
+        Hgw = H[:ng, ng:].reshape(ng, nb, 6).transpose(1, 2, 0)  # (nb, 6, ng)
+        self.C = np.linalg.solve(self.Lw, Hgw)  # L_gw's blocks, transposed: (nb, 6, ng)
+        self.Lg = np.linalg.cholesky(H[:ng, :ng] - np.einsum("bki,bkj->ij", self.C, self.C))
+
+    def forward(self, B: np.ndarray) -> np.ndarray:
+        """L^-1 B for B (n x k), in the factor's order (the blocks' variables, then the global ones)."""
+        ng, nb = self.ng, self.nb
+        Yw = np.linalg.solve(self.Lw, B[ng:].reshape(nb, 6, -1))
+        Yg = sla.solve_triangular(self.Lg, B[:ng] - np.einsum("bki,bkm->im", self.C, Yw), lower=True)
+        return np.vstack([Yw.reshape(nb * 6, -1), Yg])
+
+    def back(self, z: np.ndarray) -> np.ndarray:
+        """d = L^-T z, in the variables' own order."""
+        nb = self.nb
+        dg = sla.solve_triangular(self.Lg.T, z[nb * 6 :], lower=False)
+        rhs = z[: nb * 6].reshape(nb, 6) - np.einsum("bki,i->bk", self.C, dg)
+        dw = np.linalg.solve(self.Lw.transpose(0, 2, 1), rhs[:, :, None])[:, :, 0]
+        return np.concatenate([dg, dw.ravel()])
+
+
+def _qp(H: np.ndarray, grad: np.ndarray, A: np.ndarray, bu: np.ndarray, bl: np.ndarray, dual: np.ndarray,
+        n_global: int) -> tuple[np.ndarray, int, dict]:  # fmt: skip
+    """The QP ``min 1/2 d^T H d + grad^T d  s.t.  bl <= [I; A] d <= bu`` (the first n bounds on d
+    itself) by DAQP, as a least-distance problem where the Hessian has the split's block structure
+    (:class:`_Factor`), else as it is; ``dual`` warm-starts it."""
+    import daqp
+
+    n = H.shape[0]
+    if n_global < n:
+        try:
+            F = _Factor(H, n_global)
+        except np.linalg.LinAlgError:
+            F = None
+        if F is not None:
+            bounded = np.flatnonzero((bl[:n] > -BIG) | (bu[:n] < BIG))
+            rows = np.vstack([np.eye(n)[bounded], A]) if bounded.size else A
+            M = F.forward(rows.T).T
+            v = F.forward(grad[:, None]).ravel()
+            lo = np.concatenate([bl[:n][bounded], bl[n:]])
+            up = np.concatenate([bu[:n][bounded], bu[n:]])
+            sense = np.where(lo == up, 5, 0).astype(np.int32)  # a fixed variable: an equality
+            z, _, flag, info = daqp.solve(np.eye(n), v, M, up, lo, sense, dual_start=np.concatenate(
+                [dual[:n][bounded], dual[n:]]), primal_tol=1e-11)  # fmt: skip
+            lam = np.zeros(n + A.shape[0])
+            lam[bounded] = info["lam"][: bounded.size]
+            lam[n:] = info["lam"][bounded.size :]
+            return F.back(z), flag, {**info, "lam": lam}
+    d, _, flag, info = daqp.solve(H, grad, A, bu, bl, dual_start=dual, eps_prox=-1, primal_tol=1e-11)
+    return d, flag, info
+
+
 def _violation(g: np.ndarray, lbg: np.ndarray, ubg: np.ndarray) -> np.ndarray:
     return np.maximum(np.maximum(lbg - g, g - ubg), 0.0)
 
@@ -112,14 +178,16 @@ def solve(
     lam_g: np.ndarray | None = None,
     printer: Callable[[str], None] | None = None,
     max_iter: int = MAX_ITER,
+    n_global: int | None = None,
 ) -> SqpResult:
     """Run the SQP on layout ``lay`` with numbers ``P`` from ``x0`` (see the module docstring);
     ``printer`` gets a header and a line per iteration (objective, largest violation, step, QP rows,
-    step length), as IPOPT's iteration table does; ``max_iter`` caps the iterations (at ``MAX_ITER``)."""
-    import daqp
+    step length), as IPOPT's iteration table does; ``max_iter`` caps the iterations (at ``MAX_ITER``).
+    ``n_global``: the variables before the split's 6-wide wrench blocks (default: all of them)."""
 
     step = _step((lay.key(), robot.parameter_hash), lay, robot)
     n, m = lay.n_x, len(lay.keep)
+    n_global = n if n_global is None else int(n_global)
     lbx = np.full(n, -np.inf) if lbx is None else np.asarray(lbx, dtype=float)
     ubx = np.full(n, np.inf) if ubx is None else np.asarray(ubx, dtype=float)
     x = np.clip(np.asarray(x0, dtype=float), lbx, ubx)
@@ -147,7 +215,7 @@ def solve(
             bu = np.concatenate([np.minimum(ubx - x, BIG), np.minimum(ubg[rows] - g[rows], BIG)])
             bl = np.concatenate([np.maximum(lbx - x, -BIG), np.maximum(lbg[rows] - g[rows], -BIG)])
             dual = np.concatenate([lam_x, lam[rows]])
-            d, _, flag, info = daqp.solve(H, grad, A, bu, bl, dual_start=dual, eps_prox=-1, primal_tol=1e-11)
+            d, flag, info = _qp(H, grad, A, bu, bl, dual, n_global)
             if flag < 1 or not np.all(np.isfinite(d)):
                 return SqpResult(x, lam, lam_x, f, it, False, f"QP failed (DAQP exit flag {flag})", qp_rows)
             lin = g + J @ d
