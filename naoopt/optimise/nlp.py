@@ -1,4 +1,4 @@
-"""Minimum-torque torso trajectory under ZMP limits (IPOPT through CasADi, exact derivatives).
+"""Minimum-torque torso trajectory under ZMP limits: the problem's numbers (the Builder).
 
 Decision variables: the torso's (hip midpoint's) x, y, z as cubic Hermite splines over one step,
 a value and a slope per knot and axis. The second step is the first mirrored (x advanced by one
@@ -12,9 +12,11 @@ Through the symbolic IK and the recursive dynamics, at every sample of the cycle
 integral of the weighted squared joint torques (or of |tau . qd|, smoothed), subject to the ZMP
 inside the active support polygon with a margin, joint position, speed and torque limits, the
 IK's reach, a knee-bend margin, a positive vertical ground reaction, the hip height range and the
-free swing foot's clearance (:mod:`~naoopt.optimise.samples`). The whole NLP is CasADi expressions
-(the per-sample function mapped over the samples), evaluated by CasADi's virtual machine or
-compiled (``jit``); IPOPT never calls back into Python.
+free swing foot's clearance (:mod:`~naoopt.optimise.samples`). The Builder computes the numbers
+of a problem: the affine map from the variables to every sample's local state
+(:meth:`Builder.kernel_basis`), the kernel's constants, the constraint rows and their bounds; the
+NLP itself is the model's kernel mapped over the samples (:mod:`~naoopt.optimise.layout`), solved
+by :mod:`~naoopt.optimise.solve`.
 """
 
 from __future__ import annotations
