@@ -114,27 +114,10 @@ def violated(result: Result) -> list[dict[str, object]]:
     ]
 
 
-def run_optimise(
-    problem_path: object,
-    out: object,
-    quiet: bool = False,
-    jit: bool | None = None,
-    compiled: bool | None = None,
-    evaluator: str | None = None,
-    verbose: bool = False,
-    method: str = "sqp",
-) -> tuple[dict, Path, bool]:
-    """``naoopt optimise``: returns (summary, folder written, success)."""
-    return optimise_problem(
-        load_problem(problem_path),
-        out,
-        quiet=quiet,
-        jit=jit,
-        compiled=compiled,
-        evaluator=evaluator,
-        verbose=verbose,
-        method=method,
-    )
+def run_optimise(problem_path: object, out: object, **options: object) -> tuple[dict, Path, bool]:
+    """``naoopt optimise``: returns (summary, folder written, success); ``options`` as
+    :func:`optimise_problem` takes them."""
+    return optimise_problem(load_problem(problem_path), out, **options)  # type: ignore[arg-type]
 
 
 def optimise_problem(
