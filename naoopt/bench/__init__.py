@@ -177,17 +177,17 @@ def bench_optimise(
 
     base = load_problem(problem_path)
     robot = load(base.model)
-    lines = [f"optimise benchmark: {base.name} on {robot.name}; per iteration: function evaluations | IPOPT (ms)"]
+    lines = [f"optimise benchmark: {base.name} on {robot.name}"]
 
     def line(label: str, r: object) -> str:
-        tm, it = r.timings(), max(1, r.iterations)  # type: ignore[attr-defined]
-        rows = r.stats.get("rounds", [{}])  # type: ignore[attr-defined]
-        held = "/".join(str(x.get("rows", "?")) for x in rows)
+        it = max(1, r.iterations)  # type: ignore[attr-defined]
+        rounds = r.stats.get("rounds", [{}])  # type: ignore[attr-defined]
+        held = "/".join(str(x.get("rows", "?")) for x in rounds)
+        how = "+".join(str(x.get("method", "?")).split(" ")[0] for x in rounds)
         return (
-            f"  {label}: {r.status}, {r.iterations:3d} it, setup {r.stats['t_build']:5.2f} s, "  # type: ignore[attr-defined]
-            f"solve {r.wall_time:6.3f} s, per iteration {tm['function_evaluations'] / it * 1e3:6.1f} | "  # type: ignore[attr-defined]
-            f"{tm['solver_and_linear_algebra'] / it * 1e3:6.1f}; rows held {held} of {r.stats.get('rows')}; "  # type: ignore[attr-defined]
-            f"objective {r.objective:.7f}"  # type: ignore[attr-defined]
+            f"  {label}: {r.status}, {r.iterations:3d} it ({how}), setup {r.stats['t_build']:5.2f} s, "  # type: ignore[attr-defined]
+            f"solve {r.wall_time:6.3f} s, {r.wall_time / it * 1e3:6.1f} ms per iteration; "  # type: ignore[attr-defined]
+            f"rows held {held} of {r.stats.get('rows')}; objective {r.objective:.7f}"  # type: ignore[attr-defined]
         )
 
     problem = replace(base, samples=n_variants)
@@ -249,7 +249,7 @@ def bench_optimise(
     lines += [
         f"  first plan (cold, solver built): {first:.2f} s",
         f"  re-plan: median {statistics.median(times) * 1e3:.1f} ms "
-        f"(of which IPOPT {statistics.median(solves) * 1e3:.1f} ms), median {statistics.median(its):.0f} "
+        f"(of which the solve {statistics.median(solves) * 1e3:.1f} ms), median {statistics.median(its):.0f} "
         f"iterations (min {min(its)}, max {max(its)}); {ok}/{replans} verified",
         f"  last re-plan against a cold solve: objective {planner.result.objective:.7f} vs {cold.objective:.7f} "
         f"({cold.iterations} iterations, {cold.wall_time:.3f} s)",

@@ -75,9 +75,9 @@ def motion_function(
 MAP_THREADS = min(2, os.cpu_count() or 1)
 
 
-def mapped(f: ca.Function, n: int) -> ca.Function:
+def mapped(f: ca.Function, n: int, least: int = 64) -> ca.Function:
     """``f`` mapped over ``n`` samples, on :data:`MAP_THREADS` threads where there are many."""
-    return f.map(n, "thread", MAP_THREADS) if MAP_THREADS > 1 and n >= 64 else f.map(n)
+    return f.map(n, "thread", MAP_THREADS) if MAP_THREADS > 1 and n >= least else f.map(n)
 
 
 def _mapped_motion_function(

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from ..gait.analysis import MAP_THREADS
+from ..gait.analysis import mapped
 from .kernel import N_D
 from .layout import Layout, directions, local_states
 
@@ -50,8 +50,7 @@ def _assemble(lay: Layout, fns: dict[str, ca.Function], x: ca.MX, P: ca.MX) -> t
         L = local_states(lay, parts, x, s)
         A = ca.repmat(parts["a"], 1, n)
         Bd = directions(lay, parts, s)
-        jf = fns[f"nlp_j{s}"]  # the kernel's Jacobian, on two threads where there are two cores
-        y, J = (jf.map(n, "thread", MAP_THREADS) if MAP_THREADS > 1 and n >= 16 else jf.map(n))(L, A)
+        y, J = mapped(fns[f"nlp_j{s}"], n, least=16)(L, A)  # the kernel's Jacobian, two threads on two cores
         f = f + dt * ca.sum2(y[y.shape[0] - 1, :])
         dc = J[J.shape[0] - 1, :]  # the cost's row of the Jacobian
         grad = grad + dt * ca.mtimes(Bd.T, ca.reshape(dc, N_D * n, 1))

@@ -15,8 +15,11 @@ the knots, the feet's kind or the double-support phase's samples change it.
 from __future__ import annotations
 
 import hashlib
+from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TypeVar
 
 import casadi as ca
 import numpy as np
@@ -25,6 +28,8 @@ import scipy.sparse as sps
 from ..errors import InputError
 from .kernel import DIRS, N_A, N_L
 from .samples import N_Y, Y
+
+T = TypeVar("T")
 
 
 def _csc(M: object) -> sps.csc_matrix:
@@ -101,6 +106,24 @@ class Layout:
             parts[f"S{s}"] = _with(self.rows[s], parts[f"S{s}"])
         parts["A"] = _with(self.path, parts["A"])
         return parts
+
+
+class Built:
+    """What is built once per key (a layout's solver, its row check, its SQP step) and kept for
+    the process: the last ``size`` used."""
+
+    def __init__(self, size: int = 16) -> None:
+        self.size, self._items = size, OrderedDict()  # type: ignore[var-annotated]
+
+    def get(self, key: tuple[object, ...], build: Callable[[], T]) -> T:
+        """The item of ``key``, built by ``build()`` the first time."""
+        if key in self._items:
+            self._items.move_to_end(key)
+        else:
+            self._items[key] = build()
+            while len(self._items) > self.size:
+                self._items.popitem(last=False)
+        return self._items[key]
 
 
 def _with(sp: ca.Sparsity, nz: ca.MX | ca.DM) -> ca.MX | ca.DM:
@@ -199,12 +222,11 @@ def graph(lay: Layout, sample: tuple[ca.Function, ca.Function], x: ca.MX, P: ca.
     """(f, g): the NLP's objective and constraint rows (step 0's, step 1's, the path's) with the
     per-sample function ``sample[s]`` (the kernel: compiled or CasADi's)."""
     parts = lay.split(P)
-    n_a = ca.repmat
     f, g = 0, []
     for s in (0, 1):
         n = lay.samples[s]
         L = local_states(lay, parts, x, s)
-        y = sample[s].map(n)(L, n_a(parts["a"], 1, n))
+        y = sample[s].map(n)(L, ca.repmat(parts["a"], 1, n))
         f = f + parts["dt"] * ca.sum2(y[Y["cost"], :])
         g.append(ca.mtimes(parts[f"S{s}"], ca.reshape(y, N_Y * n, 1)) - parts[f"o{s}"])
     g.append(ca.mtimes(parts["A"], x) + parts["cA"])

@@ -62,7 +62,6 @@ class Planner:
         self.result: Result = solve(b, b.start(), self.evaluator, layouts=self._layouts)  # type: ignore[arg-type]
         if not self.result.success:
             raise InputError("problem", "a problem whose first solve succeeds", self.result.status)
-        self._builder = b
 
     def replan(
         self,
@@ -117,7 +116,7 @@ class Planner:
         r = solve(b, x0, self.evaluator, keep=np.asarray(last.stats["keep"]), warm=warm, lbx=lbx, ubx=ubx,
                   first="sqp", layouts=self._layouts)  # type: ignore[arg-type]  # fmt: skip
         r.stats["t_replan"] = time.perf_counter() - t0
-        self.problem, self.result, self._builder = problem, r, b
+        self.problem, self.result = problem, r
         return r
 
     def verify(self) -> dict[str, object]:

@@ -66,7 +66,7 @@ def rows(builder: object, step: int) -> Rows:
         return E if idx is None else E[idx]
 
     # the rows every sample has, the same at each: joints, speeds, torques, reach, vertical reaction
-    fixed = [
+    parts = [
         (pick("q"), np.zeros(12), lower, upper, [f"joint limit {j}" for j in JOINT_NAMES]),
         (
             pick("qd", fast),
@@ -79,13 +79,14 @@ def rows(builder: object, step: int) -> Rows:
         (pick("reach"), np.zeros(2), np.zeros(2), np.full(2, np.inf), ["reach left", "reach right"]),
         (pick("fz"), [0.0], [s.min_vertical_reaction], [np.inf], ["vertical reaction"]),
     ]
-    fixed = [(np.vstack([f[0] for f in fixed]), *(np.concatenate([np.asarray(f[k], dtype=float) for f in fixed])
-             for k in (1, 2, 3)), sum((f[4] for f in fixed), []))]  # fmt: skip
+    common_S = np.vstack([p[0] for p in parts])
+    common = (common_S, *(np.concatenate([np.asarray(p[k], dtype=float) for p in parts]) for k in (1, 2, 3)),
+              sum((p[4] for p in parts), []))  # fmt: skip
     for i, ti in enumerate(b.step_times(step)):  # type: ignore[attr-defined]
         blocks.append([])
         A, bb = A_all[i], b_all[i]
         add(A @ pick("zmp"), bb, np.full(len(bb), -np.inf), np.full(len(bb), -s.zmp_margin), ["zmp"] * len(bb), ti)
-        add(*fixed[0], ti)
+        add(*common, ti)
         if b.split and b.is_double(step, i):  # type: ignore[attr-defined]
             stance, other = ("r_sole", "l_sole") if step == 0 else ("l_sole", "r_sole")
             C = b.cones  # type: ignore[attr-defined]
@@ -100,12 +101,11 @@ def rows(builder: object, step: int) -> Rows:
             share = np.vstack([ez @ w - lo_s * (ez @ W), hi_s * (ez @ W) - ez @ w])
             add(share, np.zeros(2), np.zeros(2), np.full(2, np.inf), ["load transfer"] * 2, ti)
     rr, cc, vv, row0 = [], [], [], 0
-    fixed_S = fixed[0][0]
-    fr, fc = np.nonzero(fixed_S)  # the rows every sample has: their pattern once
-    fv = fixed_S[fr, fc]
+    fr, fc = np.nonzero(common_S)  # the rows every sample has: their pattern once
+    fv = common_S[fr, fc]
     for i, blk in enumerate(blocks):  # block diagonal: sample i's rows on its own N_Y outputs
         for M in blk:
-            if M is fixed_S:
+            if M is common_S:
                 r, c, v = fr, fc, fv
             else:
                 r, c = np.nonzero(M)

@@ -15,7 +15,6 @@ from __future__ import annotations
 import re
 import sys
 import time
-from collections import OrderedDict
 from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import TextIO
@@ -28,7 +27,7 @@ from ..gait import PreviewGait, Problem, preview_gaits
 from ..models import Robot
 from . import library, working_set
 from .compiled import derivatives
-from .layout import Layout, graph
+from .layout import Built, Layout, graph
 from .nlp import Builder
 from .result import Result
 from .settings import Settings
@@ -38,8 +37,7 @@ EVALUATORS = ("compiled", "casadi")
 METHODS = ("sqp", "ipopt")
 #: IPOPT's iteration table (its header and rows): what the log keeps unless verbose.
 _ITERATION = re.compile(r"^\s*(iter\s+objective|\d+[rR]?\s+[-+0-9.eE]+\s)")
-_SOLVERS: OrderedDict[tuple[object, ...], ca.Function] = OrderedDict()
-_KEEP = 16  # solvers kept per process (one per layout, evaluator and options)
+_SOLVERS = Built()  # one per layout, model, evaluator and options
 
 
 class _IterationLines:
@@ -99,10 +97,9 @@ WARM = {
     "warm_start_mult_bound_push": 1e-9,
     "mu_init": 1e-6,
 }
-#: The SQP (its dense QP: DAQP factors the n x n Hessian, O(n^3)) runs up to this many variables;
-#: IPOPT's sparse KKT above. Measured on paper_walk_v5: at 200 samples (258 variables, most of
-#: them the double-support wrenches) the whole solve takes 0.24-0.27 s against 0.47 s with IPOPT
-#: first; at 400 samples (498) 1.2 s, 1.0 s of it in DAQP, against 2.4 s with IPOPT's rounds.
+#: The SQP (its QP's constraint matrix is dense, rows x variables) runs up to this many variables,
+#: IPOPT's sparse KKT above. Measured on paper_walk_v5: 200 samples (258 variables, most of them
+#: the double-support wrenches) 0.20 s, 400 samples (498) 0.53 s, against 2.4 s with IPOPT.
 SQP_MAX_VARIABLES = 1000
 #: Rounds of the working set before a solve gives up adding rows.
 MAX_ROUNDS = 8
@@ -126,9 +123,11 @@ def solver(
     extra = dict(options or {})
     key = (lay.key(), robot.parameter_hash, evaluator, quiet, jit, expand, settings.tol, settings.max_iter,
            repr(sorted(extra.items())))  # fmt: skip
-    if key in _SOLVERS:
-        _SOLVERS.move_to_end(key)
-        return _SOLVERS[key]
+    return _SOLVERS.get(key, lambda: _build_solver(lay, robot, settings, evaluator, quiet, jit, expand, extra))
+
+
+def _build_solver(lay: Layout, robot: Robot, settings: Settings, evaluator: str, quiet: bool, jit: bool,
+                  expand: bool, extra: dict[str, object]) -> ca.Function:  # fmt: skip
     x, P = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", lay.n_p)
     fns = library.functions(robot) if evaluator == "compiled" else library.symbolic(robot)
     f, g = graph(lay, (fns["nlp_y0"], fns["nlp_y1"]), x, P)
@@ -153,26 +152,21 @@ def solver(
     if evaluator == "compiled":
         opts.update(derivatives(lay, fns, g.shape[0]))
         opts.update({"calc_lam_p": False, "calc_lam_x": False, "bound_consistency": False, "expand": False})
-    s = ca.nlpsol("torso", "ipopt", {"x": x, "p": P, "f": f, "g": g}, opts)
-    _SOLVERS[key] = s
-    while len(_SOLVERS) > _KEEP:
-        _SOLVERS.popitem(last=False)
-    return s
+    return ca.nlpsol("torso", "ipopt", {"x": x, "p": P, "f": f, "g": g}, opts)
 
 
-_ROWS: OrderedDict[tuple[object, ...], ca.Function] = OrderedDict()
+_ROWS = Built()
 
 
 def all_rows(lay: Layout, robot: Robot, evaluator: str = "compiled") -> ca.Function:
     """(x, p) -> (f, g): the objective and every row of layout ``lay`` (the working set's check)."""
-    key = (lay.key(), robot.parameter_hash, evaluator)
-    if key not in _ROWS:
+
+    def build() -> ca.Function:
         x, P = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", lay.n_p)
         fns = library.functions(robot) if evaluator == "compiled" else library.symbolic(robot)
-        _ROWS[key] = ca.Function("rows", [x, P], list(graph(lay, (fns["nlp_y0"], fns["nlp_y1"]), x, P)))
-        while len(_ROWS) > _KEEP:
-            _ROWS.popitem(last=False)
-    return _ROWS[key]
+        return ca.Function("rows", [x, P], list(graph(lay, (fns["nlp_y0"], fns["nlp_y1"]), x, P)))
+
+    return _ROWS.get((lay.key(), robot.parameter_hash, evaluator), build)
 
 
 def optimise(

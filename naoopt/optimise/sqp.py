@@ -32,7 +32,7 @@ import scipy.sparse as sps
 from ..models import Robot
 from . import library
 from .compiled import step_function
-from .layout import Layout
+from .layout import Built, Layout
 
 MAX_ITER = 40
 STEP_TOL = 2e-6
@@ -85,16 +85,17 @@ class _Step:
         Hd = Hd + np.triu(Hd, 1).T
         return float(f[0]), grad, g, J.tocsr(), Hd
 
+    def blocks_from(self, n_global: int) -> int:
+        """``n_global`` if the Hessian's pattern couples no two of the 6-wide blocks after it (the
+        factor's premise, :class:`_Factor`), else the whole size (no blocks)."""
+        rows, colind, (n, _) = self.H_index
+        cols = np.repeat(np.arange(n), np.diff(colind))
+        local = (rows >= n_global) & (cols >= n_global)
+        apart = (rows[local] - n_global) // 6 != (cols[local] - n_global) // 6
+        return n if (n - n_global) % 6 or apart.any() else n_global
 
-_STEPS: dict[tuple[object, ...], _Step] = {}
 
-
-def _step(key: tuple[object, ...], lay: Layout, robot: Robot) -> _Step:
-    if key not in _STEPS:
-        if len(_STEPS) >= 16:
-            _STEPS.pop(next(iter(_STEPS)))
-        _STEPS[key] = _Step(lay, robot)
-    return _STEPS[key]
+_STEPS = Built()
 
 
 class _Factor:
@@ -185,9 +186,9 @@ def solve(
     step length), as IPOPT's iteration table does; ``max_iter`` caps the iterations (at ``MAX_ITER``).
     ``n_global``: the variables before the split's 6-wide wrench blocks (default: all of them)."""
 
-    step = _step((lay.key(), robot.parameter_hash), lay, robot)
+    step = _STEPS.get((lay.key(), robot.parameter_hash), lambda: _Step(lay, robot))
     n, m = lay.n_x, len(lay.keep)
-    n_global = n if n_global is None else int(n_global)
+    n_global = n if n_global is None else step.blocks_from(int(n_global))
     lbx = np.full(n, -np.inf) if lbx is None else np.asarray(lbx, dtype=float)
     ubx = np.full(n, np.inf) if ubx is None else np.asarray(ubx, dtype=float)
     x = np.clip(np.asarray(x0, dtype=float), lbx, ubx)

@@ -41,7 +41,7 @@ def initial(labels: list[tuple[str, float]], g0: np.ndarray, lbg: np.ndarray, ub
 def grow(keep: np.ndarray, violated: np.ndarray, labels: list[tuple[str, float]]) -> np.ndarray:
     """``keep`` with the ``violated`` rows and their neighbours (same kind within ``SPREAD`` s)."""
     t = np.array([lab[1] for lab in labels])
-    kinds, kind = np.unique([lab[0] for lab in labels], return_inverse=True)
+    _, kind = np.unique([lab[0] for lab in labels], return_inverse=True)
     add = np.zeros(len(labels), dtype=bool)
     add[violated] = True
     for k in np.unique(kind[violated]):
@@ -50,5 +50,4 @@ def grow(keep: np.ndarray, violated: np.ndarray, labels: list[tuple[str, float]]
         j = np.clip(np.searchsorted(tv, t[mine]), 1, len(tv)) - 1  # the nearest violated time below, and above
         near = np.minimum(np.abs(t[mine] - tv[j]), np.abs(t[mine] - tv[np.minimum(j + 1, len(tv) - 1)]))
         add[mine[near <= SPREAD + 1e-12]] = True
-    del kinds
     return np.union1d(keep, np.flatnonzero(add))
