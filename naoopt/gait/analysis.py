@@ -80,24 +80,6 @@ def mapped(f: ca.Function, n: int, least: int = 64) -> ca.Function:
     return f.map(n, "thread", MAP_THREADS) if MAP_THREADS > 1 and n >= least else f.map(n)
 
 
-def _mapped_motion_function(
-    robot: Robot,
-    gait: GaitParameters,
-    n: int,
-    hips: Callable[[ca.SX, ca.SX], ca.SX] | None,
-    n_params: int,
-    swing: Callable[[ca.SX, ca.SX], ca.SX] | None,
-    ground: Ground,
-) -> ca.Function:
-    """:func:`motion_function` (the whole cycle) mapped over ``n`` samples, built once."""
-    key = (robot, gait, n, hips, n_params, swing, ground)
-    try:
-        hash(key)
-    except TypeError:
-        return mapped(motion_function(robot, gait, None, hips, n_params, swing, ground), n)
-    return _cached_mapped(*key)
-
-
 @lru_cache(maxsize=32)
 def _cached_mapped(
     robot: Robot,
@@ -109,6 +91,15 @@ def _cached_mapped(
     ground: Ground,
 ) -> ca.Function:
     return mapped(motion_function(robot, gait, None, hips, n_params, swing, ground), n)
+
+
+def _mapped_motion_function(*key: object) -> ca.Function:
+    """:func:`motion_function` (the whole cycle) mapped over ``n`` samples, built once per
+    (robot, gait, n, hips, n_params, swing, ground); built anew where one of them is unhashable."""
+    try:
+        return _cached_mapped(*key)  # type: ignore[arg-type]
+    except TypeError:  # lru_cache's hash of an unhashable argument
+        return _cached_mapped.__wrapped__(*key)  # type: ignore[arg-type]
 
 
 def _motion_function(
