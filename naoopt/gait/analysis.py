@@ -75,9 +75,11 @@ def motion_function(
 MAP_THREADS = min(2, os.cpu_count() or 1)
 
 
-def mapped(f: ca.Function, n: int, least: int = 64) -> ca.Function:
-    """``f`` mapped over ``n`` samples, on :data:`MAP_THREADS` threads where there are many."""
-    return f.map(n, "thread", MAP_THREADS) if MAP_THREADS > 1 and n >= least else f.map(n)
+def mapped(f: ca.Function, n: int) -> ca.Function:
+    """``f`` mapped over ``n`` samples, on :data:`MAP_THREADS` threads where there are many (64 or
+    more; for CasADi's virtual machine: the compiled kernel runs faster serially,
+    :mod:`naoopt.optimise.compiled`)."""
+    return f.map(n, "thread", MAP_THREADS) if MAP_THREADS > 1 and n >= 64 else f.map(n)
 
 
 @lru_cache(maxsize=32)

@@ -21,7 +21,6 @@ from pathlib import Path
 
 import casadi as ca
 
-from ..gait.analysis import mapped
 from .kernel import N_D
 from .layout import Layout, directions, local_states
 
@@ -50,7 +49,9 @@ def _assemble(lay: Layout, fns: dict[str, ca.Function], x: ca.MX, P: ca.MX) -> t
         L = local_states(lay, parts, x, s)
         A = ca.repmat(parts["a"], 1, n)
         Bd = directions(lay, parts, s)
-        y, J = mapped(fns[f"nlp_j{s}"], n, least=16)(L, A)  # the kernel's Jacobian, two threads on two cores
+        # the kernel's Jacobian, serially: CasADi's thread map measured slower here at every size
+        # (100 samples: 4.4-5.3 ms a step against 2.8; 400: 14-17 ms against 11.3)
+        y, J = fns[f"nlp_j{s}"].map(n)(L, A)
         f = f + dt * ca.sum2(y[y.shape[0] - 1, :])
         dc = J[J.shape[0] - 1, :]  # the cost's row of the Jacobian
         grad = grad + dt * ca.mtimes(Bd.T, ca.reshape(dc, N_D * n, 1))

@@ -155,19 +155,20 @@ def layout(builder: object, keep: np.ndarray | None = None) -> Layout:
     return Layout(b.n_params, samples, basis, rows, path, kept)  # type: ignore[arg-type,attr-defined]
 
 
-_LINEAR: dict[int, tuple[ca.Sparsity, np.ndarray]] = {}
+_LINEAR: dict[int, tuple[ca.Sparsity, np.ndarray, tuple[np.ndarray, np.ndarray]]] = {}
 
 
 def _nonzeros(sp: ca.Sparsity, M: object, what: str) -> np.ndarray:
     """The entries of ``M`` at the nonzeros of ``sp`` (raises where ``M`` has others)."""
     cached = _LINEAR.get(id(sp))
     if cached is None or cached[0] is not sp:
-        cached = _LINEAR[id(sp)] = (sp, _linear(sp))
+        lin = _linear(sp)
+        cached = _LINEAR[id(sp)] = (sp, lin, (lin % sp.size1(), lin // sp.size1()))
     lin = cached[1]
     if isinstance(M, np.ndarray):  # dense: pick the pattern's entries, count the others
         if M.shape != sp.shape:
             raise InputError(what, f"a {sp.size1()} x {sp.size2()} matrix (the solver's layout)", f"{M.shape}")
-        out = M.ravel(order="F")[lin]
+        out = M[cached[2]]
         if np.count_nonzero(M) != np.count_nonzero(out):
             raise InputError(
                 what, "nonzeros within the solver's pattern (the layout changed: build a new solver)", "more"
@@ -204,6 +205,77 @@ def data(builder: object, lay: Layout) -> np.ndarray:
     A, c = b.path_rows[:2]  # type: ignore[attr-defined]
     parts += [b.kernel_constants(), _nonzeros(lay.path, A[k2], "path rows"), c[k2], [b.dt]]  # type: ignore[attr-defined]
     return np.concatenate([np.asarray(p, dtype=float).ravel() for p in parts])
+
+
+def _offsets(lay: Layout) -> dict[str, int]:
+    offsets, k = {}, 0
+    for name, n in lay.sizes:
+        offsets[name] = k
+        k += n
+    return offsets
+
+
+def _within(sp: ca.Sparsity, full: ca.Sparsity, rows: np.ndarray) -> np.ndarray | None:
+    """For each nonzero of ``sp`` (the rows ``rows`` of ``full``'s matrix), its place among
+    ``full``'s nonzeros (-1: none there); None where ``full`` has a nonzero in those rows that
+    ``sp`` has not (its numbers would be lost)."""
+    n_sp, n_full = sp.size1(), full.size1()
+    if n_sp != rows.size or sp.size2() != full.size2():
+        return None
+    lin = _linear(sp)
+    mine = rows[lin % n_sp] + (lin // n_sp) * n_full  # sp's nonzeros as full's linear indices
+    theirs = _linear(full)
+    pos = np.searchsorted(theirs, mine)
+    found = (pos < theirs.size) & (theirs[np.minimum(pos, theirs.size - 1)] == mine)
+    inside = np.isin(theirs % n_full, rows)
+    if np.count_nonzero(found) != np.count_nonzero(inside):
+        return None
+    return np.where(found, pos, -1)
+
+
+_SUBSETS = Built(64)
+
+
+def subset(full: Layout, lay: Layout) -> np.ndarray | None:
+    """``idx`` with ``data(b, lay) == where(idx >= 0, data(b, full)[idx], 0)`` for every builder
+    ``b`` whose numbers fit ``full`` (a layout holding every row): a working set's numbers are a
+    gather of the whole problem's (computed once per pair); None where ``lay`` is not a part of
+    ``full`` (other samples, variables or patterns)."""
+    return _SUBSETS.get((full.key(), lay.key()), lambda: _subset(full, lay))
+
+
+def _subset(full: Layout, lay: Layout) -> np.ndarray | None:
+    n = [full.rows[0].size1(), full.rows[1].size1(), full.path.size1()]
+    if lay.n_x != full.n_x or lay.samples != full.samples or len(full.keep) != sum(n):
+        return None
+    keep = np.asarray(lay.keep, dtype=np.int64)
+    starts = np.cumsum([0, *n])
+    kept = [keep[(keep >= starts[i]) & (keep < starts[i + 1])] - starts[i] for i in range(3)]
+    of, ol = _offsets(full), _offsets(lay)
+    idx = np.full(lay.n_p, -1, dtype=np.int64)
+
+    def same(name: str, size: int) -> None:
+        idx[ol[name] : ol[name] + size] = of[name] + np.arange(size)
+
+    for s in (0, 1):
+        at = _within(lay.basis[s], full.basis[s], np.arange(full.basis[s].size1()))
+        if at is None:
+            return None
+        idx[ol[f"B{s}"] : ol[f"B{s}"] + at.size] = np.where(at >= 0, of[f"B{s}"] + at, -1)
+        same(f"c{s}", N_L * lay.samples[s])
+        at = _within(lay.rows[s], full.rows[s], kept[s])
+        if at is None:
+            return None
+        idx[ol[f"S{s}"] : ol[f"S{s}"] + at.size] = np.where(at >= 0, of[f"S{s}"] + at, -1)
+        idx[ol[f"o{s}"] : ol[f"o{s}"] + kept[s].size] = of[f"o{s}"] + kept[s]
+    same("a", N_A)
+    at = _within(lay.path, full.path, kept[2])
+    if at is None:
+        return None
+    idx[ol["A"] : ol["A"] + at.size] = np.where(at >= 0, of["A"] + at, -1)
+    idx[ol["cA"] : ol["cA"] + kept[2].size] = of["cA"] + kept[2]
+    same("dt", 1)
+    return idx
 
 
 def local_states(lay: Layout, parts: dict, x: ca.MX, step: int) -> ca.MX:

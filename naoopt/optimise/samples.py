@@ -52,14 +52,6 @@ def rows(builder: object, step: int) -> Rows:
     tlim, vlim = np.array(s.torque_limits), (1.0 - s.velocity_margin) * np.array(s.velocity_limits)
     fast = np.flatnonzero(np.isfinite(vlim))
     A_all, b_all, _ = b.polygons(step)  # type: ignore[attr-defined]
-    blocks, off, lo, up, labels = [], [], [], [], []
-
-    def add(S: np.ndarray, c: object, lb: object, ub: object, what: list[str], t: float) -> None:
-        blocks[-1].append(S)
-        off.append(np.asarray(c, dtype=float))
-        lo.append(np.asarray(lb, dtype=float))
-        up.append(np.asarray(ub, dtype=float))
-        labels.extend([(w, t) for w in what])
 
     def pick(name: str, idx: object = None) -> np.ndarray:
         E = _PICK[name]
@@ -80,43 +72,67 @@ def rows(builder: object, step: int) -> Rows:
         (pick("fz"), [0.0], [s.min_vertical_reaction], [np.inf], ["vertical reaction"]),
     ]
     common_S = np.vstack([p[0] for p in parts])
-    common = (common_S, *(np.concatenate([np.asarray(p[k], dtype=float) for p in parts]) for k in (1, 2, 3)),
-              sum((p[4] for p in parts), []))  # fmt: skip
-    for i, ti in enumerate(b.step_times(step)):  # type: ignore[attr-defined]
-        blocks.append([])
+    common = [common_S, *(np.concatenate([np.asarray(p[k], dtype=float) for p in parts]) for k in (1, 2, 3)),
+              sum((p[4] for p in parts), [])]  # fmt: skip
+    W, w = pick("wrench"), pick("w")
+    ez = np.zeros(6)
+    ez[2] = 1.0
+    stance, other = ("r_sole", "l_sole") if step == 0 else ("l_sole", "r_sole")
+    C = b.cones  # type: ignore[attr-defined]
+    made: dict[tuple[object, ...], tuple[np.ndarray, ...]] = {}
+
+    def block(i: int, double: bool) -> tuple[np.ndarray, ...]:
+        """Sample i's rows but the load transfer's: (rows, cols, values, offset, lower, upper,
+        kinds), the same for every sample with the same polygon (and other sole)."""
         A, bb = A_all[i], b_all[i]
-        add(A @ pick("zmp"), bb, np.full(len(bb), -np.inf), np.full(len(bb), -s.zmp_margin), ["zmp"] * len(bb), ti)
-        add(*common, ti)
-        if b.split and b.is_double(step, i):  # type: ignore[attr-defined]
-            stance, other = ("r_sole", "l_sole") if step == 0 else ("l_sole", "r_sole")
-            C = b.cones  # type: ignore[attr-defined]
-            T = double_support.transfer(b.other_sole(step, i))  # type: ignore[attr-defined]
-            W, w = pick("wrench"), pick("w")
+        where = tuple(np.round(b.other_sole(step, i), 12)) if double else ()  # type: ignore[attr-defined]
+        key = (id(A), id(bb), double, *where)
+        if key not in made:
+            mats = [A @ pick("zmp"), common[0]]
+            off = [np.asarray(bb, dtype=float), common[1]]
+            lo = [np.full(len(bb), -np.inf), common[2]]
+            up = [np.full(len(bb), -s.zmp_margin), common[3]]
+            kinds = ["zmp"] * len(bb) + common[4]
+            if double:
+                T = double_support.transfer(b.other_sole(step, i))  # type: ignore[attr-defined]
+                rows_c = np.vstack([C[other] @ w, C[stance] @ (W - T @ w)])
+                mats.append(rows_c)
+                off.append(np.zeros(len(rows_c)))
+                lo.append(np.zeros(len(rows_c)))
+                up.append(np.full(len(rows_c), np.inf))
+                kinds += [f"contact cone {other}"] * len(C[other]) + [f"contact cone {stance}"] * len(C[stance])
+            M = np.vstack(mats)
+            r, c = np.nonzero(M)
+            made[key] = (r, c, M[r, c], *(np.concatenate(v) for v in (off, lo, up)), kinds, M.shape[0])
+        return made[key]
+
+    rr, cc, vv, off_all, lo_all, up_all, labels, row0 = [], [], [], [], [], [], [], 0
+    for i, ti in enumerate(b.step_times(step)):  # type: ignore[attr-defined]
+        double = b.split and b.is_double(step, i)  # type: ignore[attr-defined]
+        r, c, v, off, lo, up, kinds, n_rows = block(i, double)
+        rr.append(r + row0)
+        cc.append(c + i * N_Y)
+        vv.append(v)
+        off_all.append(off)
+        lo_all.append(lo)
+        up_all.append(up)
+        labels.extend([(k, ti) for k in kinds])
+        row0 += n_rows
+        if double:  # the other sole's share of the vertical load within its funnel at this phase
             lo_s, hi_s = double_support.share_bounds((ti - step * pr.gait.step_time) / pr.gait.t2)
-            ez = np.zeros(6)
-            ez[2] = 1.0
-            rows_c = np.vstack([C[other] @ w, C[stance] @ (W - T @ w)])
-            what = [f"contact cone {other}"] * len(C[other]) + [f"contact cone {stance}"] * len(C[stance])
-            add(rows_c, np.zeros(len(rows_c)), np.zeros(len(rows_c)), np.full(len(rows_c), np.inf), what, ti)
             share = np.vstack([ez @ w - lo_s * (ez @ W), hi_s * (ez @ W) - ez @ w])
-            add(share, np.zeros(2), np.zeros(2), np.full(2, np.inf), ["load transfer"] * 2, ti)
-    rr, cc, vv, row0 = [], [], [], 0
-    fr, fc = np.nonzero(common_S)  # the rows every sample has: their pattern once
-    fv = common_S[fr, fc]
-    for i, blk in enumerate(blocks):  # block diagonal: sample i's rows on its own N_Y outputs
-        for M in blk:
-            if M is common_S:
-                r, c, v = fr, fc, fv
-            else:
-                r, c = np.nonzero(M)
-                v = M[r, c]
+            r, c = np.nonzero(share)
             rr.append(r + row0)
             cc.append(c + i * N_Y)
-            vv.append(v)
-            row0 += M.shape[0]
-    shape = (row0, N_Y * len(blocks))
+            vv.append(share[r, c])
+            off_all.append(np.zeros(2))
+            lo_all.append(np.zeros(2))
+            up_all.append(np.full(2, np.inf))
+            labels.extend([("load transfer", ti)] * 2)
+            row0 += 2
+    shape = (row0, N_Y * len(b.step_times(step)))  # type: ignore[attr-defined]
     S = sps.csr_matrix((np.concatenate(vv), (np.concatenate(rr), np.concatenate(cc))), shape=shape)
-    return Rows(S, np.concatenate(off), np.concatenate(lo), np.concatenate(up), labels)
+    return Rows(S, np.concatenate(off_all), np.concatenate(lo_all), np.concatenate(up_all), labels)
 
 
 #: The linear path constraints (hip height, foot clearance) are held on a grid this many times

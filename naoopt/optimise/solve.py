@@ -27,7 +27,7 @@ from ..gait import PreviewGait, Problem, preview_gaits
 from ..models import Robot
 from . import library, working_set
 from .compiled import derivatives
-from .layout import Built, Layout, graph
+from .layout import Built, Layout, graph, subset
 from .nlp import Builder
 from .result import Result
 from .settings import Settings
@@ -222,12 +222,19 @@ def optimise(
                  jit=use_jit, expand=expand, t_build=t_build, first=method)  # fmt: skip
 
 
-def _layout(b: Builder, keep: np.ndarray | None, known: dict[object, Layout]) -> tuple[Layout, np.ndarray]:
+def _layout(
+    b: Builder, keep: np.ndarray | None, known: dict[object, Layout], whole: tuple[Layout, np.ndarray] | None = None
+) -> tuple[Layout, np.ndarray]:
     """The layout of ``b`` holding ``keep`` (None: all rows) and its numbers: the one in ``known``
-    (a caller's, from an earlier problem of the same structure) when the numbers fit it."""
+    (a caller's, from an earlier problem of the same structure) when the numbers fit it. ``whole``:
+    the layout of every row and its numbers, which a working set's numbers are gathered from
+    (:func:`~naoopt.optimise.layout.subset`)."""
     name = "all" if keep is None else np.asarray(keep).tobytes()
     lay = known.get(name)
     if lay is not None:
+        idx = None if whole is None else subset(whole[0], lay)
+        if idx is not None:
+            return lay, np.where(idx >= 0, whole[1][np.maximum(idx, 0)], 0.0)
         try:
             return lay, b.data(lay)
         except InputError:  # the structure changed (more polygon edges, other samples): a new layout
@@ -281,7 +288,7 @@ def solve(
     wall = 0.0
     tol = max(1e-6, 10 * b.settings.tol)
     for k in range(MAX_ROUNDS):
-        lay, P = _layout(b, keep, known)
+        lay, P = _layout(b, keep, known, (full, P_all))
         dense_ok = lay.n_x <= SQP_MAX_VARIABLES  # the SQP's QP is dense: its cost grows as n^3
         method = "sqp" if evaluator == "compiled" and dense_ok and (k > 0 or first == "sqp") else "ipopt"
         t0 = time.perf_counter()

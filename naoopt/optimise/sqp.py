@@ -123,6 +123,33 @@ class _Factor:
         Yg = sla.solve_triangular(self.Lg, B[:ng] - np.einsum("bki,bkm->im", self.C, Yw), lower=True)
         return np.vstack([Yw.reshape(nb * 6, -1), Yg])
 
+    def rows(self, A: sps.csr_matrix) -> np.ndarray | None:
+        """M = A L^-T (k x n, the factor's order) for constraint rows ``A`` (variables' order) that
+        each touch at most one block: O(k) work, where :meth:`forward` on A^T is O(k n). None where a
+        row touches two blocks."""
+        ng, nb = self.ng, self.nb
+        k = A.shape[0]
+        A = A.tocoo()
+        A.sum_duplicates()
+        inblock = A.col >= ng
+        block = np.full(k, -1)
+        b_of = (A.col[inblock] - ng) // 6
+        block[A.row[inblock]] = b_of
+        if np.any(block[A.row[inblock]] != b_of):  # a row with entries in two blocks
+            return None
+        aw = np.zeros((k, 6))
+        aw[A.row[inblock], (A.col[inblock] - ng) % 6] = A.data[inblock]
+        ag = np.zeros((k, ng))
+        ag[A.row[~inblock], A.col[~inblock]] = A.data[~inblock]
+        has = np.flatnonzero(block >= 0)
+        b = block[has]
+        Yw = np.linalg.solve(self.Lw[b], aw[has][:, :, None])[:, :, 0]  # (rows, 6): each row's own block
+        ag[has] -= np.einsum("rki,rk->ri", self.C[b], Yw)
+        M = np.zeros((k, nb * 6 + ng))
+        M[has[:, None], 6 * b[:, None] + np.arange(6)] = Yw
+        M[:, nb * 6 :] = sla.solve_triangular(self.Lg, ag.T, lower=True).T
+        return M
+
     def back(self, z: np.ndarray) -> np.ndarray:
         """d = L^-T z, in the variables' own order."""
         nb = self.nb
@@ -132,7 +159,7 @@ class _Factor:
         return np.concatenate([dg, dw.ravel()])
 
 
-def _qp(H: np.ndarray, grad: np.ndarray, A: np.ndarray, bu: np.ndarray, bl: np.ndarray, dual: np.ndarray,
+def _qp(H: np.ndarray, grad: np.ndarray, A: sps.csr_matrix, bu: np.ndarray, bl: np.ndarray, dual: np.ndarray,
         n_global: int) -> tuple[np.ndarray, int, dict]:  # fmt: skip
     """The QP ``min 1/2 d^T H d + grad^T d  s.t.  bl <= [I; A] d <= bu`` (the first n bounds on d
     itself) by DAQP, as a least-distance problem where the Hessian has the split's block structure
@@ -147,8 +174,10 @@ def _qp(H: np.ndarray, grad: np.ndarray, A: np.ndarray, bu: np.ndarray, bl: np.n
             F = None
         if F is not None:
             bounded = np.flatnonzero((bl[:n] > -BIG) | (bu[:n] < BIG))
-            rows = np.vstack([np.eye(n)[bounded], A]) if bounded.size else A
-            M = F.forward(rows.T).T
+            rows = sps.vstack([sps.eye(n, format="csr")[bounded], A], format="csr") if bounded.size else A
+            M = F.rows(rows)
+            if M is None:
+                M = F.forward(rows.toarray().T).T
             v = F.forward(grad[:, None]).ravel()
             lo = np.concatenate([bl[:n][bounded], bl[n:]])
             up = np.concatenate([bu[:n][bounded], bu[n:]])
@@ -159,7 +188,7 @@ def _qp(H: np.ndarray, grad: np.ndarray, A: np.ndarray, bu: np.ndarray, bl: np.n
             lam[bounded] = info["lam"][: bounded.size]
             lam[n:] = info["lam"][bounded.size :]
             return F.back(z), flag, {**info, "lam": lam}
-    d, _, flag, info = daqp.solve(H, grad, A, bu, bl, dual_start=dual, eps_prox=-1, primal_tol=1e-11)
+    d, _, flag, info = daqp.solve(H, grad, A.toarray(), bu, bl, dual_start=dual, eps_prox=-1, primal_tol=1e-11)
     return d, flag, info
 
 
@@ -211,11 +240,11 @@ def solve(
         # active and the violated ones)
         moved = REACH * np.abs(J @ d_last) if d_last is not None else np.zeros(m)
         rows = np.flatnonzero((slack <= moved) | (lam != 0))
+        dual = np.concatenate([lam_x, lam[rows]])
         for _ in range(20):  # the QP on the rows within reach; rows it breaks join it
-            A = J[rows].toarray()
+            A = J[rows]
             bu = np.concatenate([np.minimum(ubx - x, BIG), np.minimum(ubg[rows] - g[rows], BIG)])
             bl = np.concatenate([np.maximum(lbx - x, -BIG), np.maximum(lbg[rows] - g[rows], -BIG)])
-            dual = np.concatenate([lam_x, lam[rows]])
             d, flag, info = _qp(H, grad, A, bu, bl, dual, n_global)
             if flag < 1 or not np.all(np.isfinite(d)):
                 return SqpResult(x, lam, lam_x, f, it, False, f"QP failed (DAQP exit flag {flag})", qp_rows)
@@ -223,7 +252,12 @@ def solve(
             broken = np.setdiff1d(np.flatnonzero(_violation(lin, lbg, ubg) > 1e-9 * (1 + np.abs(lin))), rows)
             if not broken.size:
                 break
-            rows = np.union1d(rows, broken)
+            # the next QP starts from this one's active set (the broken rows inactive)
+            joined = np.union1d(rows, broken)
+            lam_rows = np.zeros(joined.size)
+            lam_rows[np.searchsorted(joined, rows)] = info["lam"][n:]
+            dual = np.concatenate([info["lam"][:n], lam_rows])
+            rows = joined
         qp_rows.append(int(rows.size))
         dual = np.asarray(info["lam"], dtype=float)
         lam_x = dual[:n]

@@ -1,0 +1,80 @@
+"""The SQP's QP (naoopt.optimise.sqp): the block factor's constraint rows against a dense
+Cholesky, and the least-distance QP against DAQP on the QP as it is. Seeded random data of the
+split's shape: global variables, then independent 6-wide wrench blocks."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.sparse as sps
+
+from naoopt.optimise import sqp
+
+NG, NB = 18, 7  # global variables, wrench blocks
+N = NG + 6 * NB
+
+
+def _hessian(rng: np.random.Generator) -> np.ndarray:
+    """Positive definite, with no coupling between two blocks (the factor's premise)."""
+    G = rng.standard_normal((N, N))
+    H = G @ G.T + N * np.eye(N)
+    for a in range(NB):
+        for b in range(NB):
+            if a != b:
+                H[NG + 6 * a : NG + 6 * a + 6, NG + 6 * b : NG + 6 * b + 6] = 0.0
+    return H
+
+
+def _rows(rng: np.random.Generator, k: int) -> sps.csr_matrix:
+    """Rows touching a few global variables and at most one block (every third none)."""
+    A = np.zeros((k, N))
+    for r in range(k):
+        A[r, rng.choice(NG, 5, replace=False)] = rng.standard_normal(5)
+        if r % 3:
+            b = rng.integers(NB)
+            A[r, NG + 6 * b + rng.choice(6, 3, replace=False)] = rng.standard_normal(3)
+    return sps.csr_matrix(A)
+
+
+def test_block_rows_equal_a_dense_cholesky():
+    rng = np.random.default_rng(3)
+    H, A = _hessian(rng), _rows(rng, 40)
+    F = sqp._Factor(H, NG)
+    order = np.r_[NG:N, 0:NG]  # the factor's order: the blocks' variables, then the global ones
+    L = np.linalg.cholesky(H[np.ix_(order, order)])
+    M_dense = np.linalg.solve(L, A.toarray()[:, order].T).T  # A L^-T, independently
+    M = F.rows(A)
+    assert M is not None
+    assert np.max(np.abs(M - M_dense)) <= 1e-12 * np.max(np.abs(M_dense))
+    assert np.max(np.abs(F.forward(A.toarray().T).T - M_dense)) <= 1e-12 * np.max(np.abs(M_dense))
+    z = rng.standard_normal(N)  # back: d = L^-T z, in the variables' order
+    d = np.zeros(N)
+    d[order] = np.linalg.solve(L.T, z)
+    assert np.max(np.abs(F.back(z) - d)) <= 1e-12 * np.max(np.abs(d))
+
+
+def test_a_row_across_two_blocks_takes_the_general_route():
+    rng = np.random.default_rng(4)
+    F = sqp._Factor(_hessian(rng), NG)
+    A = _rows(rng, 5).toarray()
+    A[2, NG + 1], A[2, NG + 6 + 1] = 1.0, 1.0  # blocks 0 and 1
+    assert F.rows(sps.csr_matrix(A)) is None
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_least_distance_qp_equals_the_qp_as_it_is(seed):
+    import daqp
+
+    rng = np.random.default_rng(seed)
+    H, A = _hessian(rng), _rows(rng, 60)
+    grad = rng.standard_normal(N)
+    bu = np.concatenate([np.full(N, 1e30), np.abs(rng.standard_normal(60)) * 0.1])
+    bl = np.concatenate([np.full(N, -1e30), np.full(60, -1e30)])
+    bu[NG + 2], bl[NG + 2] = 0.05, -0.05  # one bounded wrench variable
+    d, flag, info = sqp._qp(H, grad, A, bu, bl, np.zeros(N + 60), NG)
+    d_ref, _, flag_ref, info_ref = daqp.solve(H, grad, A.toarray(), bu, bl, primal_tol=1e-12)
+    assert flag == 1 and flag_ref == 1
+    assert np.max(np.abs(d - d_ref)) <= 1e-9 * (1 + np.max(np.abs(d_ref)))
+    assert np.max(np.abs(info["lam"] - info_ref["lam"])) <= 1e-8 * (1 + np.max(np.abs(info_ref["lam"])))
+    # at least one row binds, or the test tests nothing
+    assert np.count_nonzero(info_ref["lam"]) >= 1
