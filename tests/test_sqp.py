@@ -26,12 +26,13 @@ def _hessian(rng: np.random.Generator) -> np.ndarray:
 
 
 def _rows(rng: np.random.Generator, k: int) -> sps.csr_matrix:
-    """Rows touching a few global variables and at most one block (every third none)."""
+    """Rows touching a few global variables and at most one block (every third none; the last
+    block none: its variables are free in the QP)."""
     A = np.zeros((k, N))
     for r in range(k):
         A[r, rng.choice(NG, 5, replace=False)] = rng.standard_normal(5)
         if r % 3:
-            b = rng.integers(NB)
+            b = rng.integers(NB - 1)
             A[r, NG + 6 * b + rng.choice(6, 3, replace=False)] = rng.standard_normal(3)
     return sps.csr_matrix(A)
 

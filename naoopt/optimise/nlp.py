@@ -106,17 +106,18 @@ class Builder:
         """The other sole's origin in the stance sole's frame at sample ``i`` of ``step`` (m)."""
         return self.polygons(step)[2][i][1 - step] - self.polygons(step)[2][i][step]
 
-    def kernel_basis(self, step: int) -> tuple[np.ndarray, np.ndarray]:
+    def kernel_basis(self, step: int) -> tuple[sps.csr_matrix, np.ndarray]:
         """(B, c): the kernel's local state (:data:`~naoopt.optimise.kernel.L_LAYOUT`, in the stance
         sole's frame) of every sample of ``step``, ``B p + c`` stacked by sample: the torso's
         position, velocity and acceleration, the swing sole's (the problem's numbers, or with free
         feet its x and z from the variables), the other sole's wrench (the variables of a
-        double-support sample, else zero)."""
+        double-support sample, else zero). B is sparse: its size grows with the samples squared
+        (the wrench variables are per sample), its nonzeros linearly."""
         if step in self._basis_cache:
             return self._basis_cache[step]
         ts = self.step_times(step)
-        n = len(ts)
-        B = np.zeros((n, N_L, self.n_params))
+        n, m = len(ts), self.n_motion
+        B = np.zeros((n, N_L, m))  # the motion's columns (the torso's, the swing sole's)
         c = np.zeros((n, N_L))
         Bt, ct = self.spline.basis(ts)
         B[:, 0:9, : Bt.shape[1]] = Bt.reshape(n, 9, -1)
@@ -127,16 +128,21 @@ class Builder:
         c[:, 9:18] = feet[:, 1 - step]
         c[:, 9:12] -= stance
         if self.swing is not None:
-            Bs, cs = self.swing.basis(ts, self.n_params)
+            Bs, cs = self.swing.basis(ts, m)
             Bs, cs = Bs.reshape(n, 6, -1), cs.reshape(n, 6)
             for k, row in enumerate((9, 11, 12, 14, 15, 17)):  # x, z, x', z', x'', z''
                 B[:, row] = Bs[:, k]
                 c[:, row] = cs[:, k]
-        for i in range(n):
-            if (step, i) in self.wrench_index:
-                k = self.n_motion + 6 * self.wrench_index[(step, i)]
-                B[i, 18:24, k : k + 6] = np.eye(6)
-        self._basis_cache[step] = (B.reshape(n * N_L, -1), c.ravel())
+        B = B.reshape(n * N_L, m)
+        r, k = np.nonzero(B)
+        # the wrench's rows: the identity on the sample's own variables
+        split = [(i, w) for (s, i), w in self.wrench_index.items() if s == step]
+        i, w = (np.array(v, dtype=np.int64) for v in zip(*split)) if split else (np.zeros(0, np.int64),) * 2
+        rw = (N_L * i[:, None] + 18 + np.arange(6)).ravel()
+        kw = (m + 6 * w[:, None] + np.arange(6)).ravel()
+        values, at = np.concatenate([B[r, k], np.ones(rw.size)]), (np.concatenate([r, rw]), np.concatenate([k, kw]))
+        B = sps.csr_matrix((values, at), shape=(n * N_L, self.n_params))
+        self._basis_cache[step] = (B, c.ravel())
         return self._basis_cache[step]
 
     def feet_states(self, step: int) -> np.ndarray:
@@ -204,7 +210,7 @@ class Builder:
         return self._rows_csr[step]
 
     @cached_property
-    def path_rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, list[tuple[str, float]]]:
+    def path_rows(self) -> tuple[sps.csr_matrix, np.ndarray, np.ndarray, np.ndarray, list[tuple[str, float]]]:
         """The linear path constraints on a fine grid (:func:`~naoopt.optimise.samples.path_rows`)."""
         return path_rows(self)
 

@@ -141,17 +141,22 @@ def rows(builder: object, step: int) -> Rows:
 PATH_FACTOR = 10
 
 
-def path_rows(builder: object) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, list[tuple[str, float]]]:
+def path_rows(
+    builder: object,
+) -> tuple[sps.csr_matrix, np.ndarray, np.ndarray, np.ndarray, list[tuple[str, float]]]:
     """(A, c, lower, upper, labels): ``lower <= A p + c <= upper`` for the hip height range and,
-    with free feet, the swing sole's clearance, on a grid ``PATH_FACTOR`` times the samples."""
+    with free feet, the swing sole's clearance, on a grid ``PATH_FACTOR`` times the samples (A
+    sparse: the rows touch a few knots each)."""
     b = builder
     s, g = b.settings, b.problem.gait  # type: ignore[attr-defined]
     n_p = b.n_params  # type: ignore[attr-defined]
     t = np.arange(PATH_FACTOR * b.problem.samples) * g.cycle_time / (PATH_FACTOR * b.problem.samples)  # type: ignore[attr-defined]
-    A, c, lo, up, labels = [np.zeros((0, n_p))], [np.zeros(0)], [np.zeros(0)], [np.zeros(0)], []
+    A, c, lo, up, labels = [sps.csr_matrix((0, n_p))], [np.zeros(0)], [np.zeros(0)], [np.zeros(0)], []
     if s.hip_height is not None:
         B, cc = b.spline.basis(t)  # type: ignore[attr-defined]
-        A.append(np.hstack([B[2::9], np.zeros((len(t), n_p - B.shape[1]))]))
+        Bz = sps.csr_matrix(B[2::9])
+        Bz.resize((len(t), n_p))
+        A.append(Bz)
         c.append(cc[2::9])
         lo.append(np.full(len(t), s.hip_height[0]))
         up.append(np.full(len(t), s.hip_height[1]))
@@ -160,10 +165,12 @@ def path_rows(builder: object) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.n
         tau = t - np.where(t < g.step_time, 0.0, g.step_time)
         a0, a1 = (g.t2 + f * (g.step_time - g.t2) for f in s.clearance_window)
         window = t[(tau >= a0 - 1e-12) & (tau <= a1 + 1e-12)]
-        B, cc = b.swing.basis(window, n_p)  # type: ignore[attr-defined]
-        A.append(B[1::6])
+        B, cc = b.swing.basis(window, b.n_motion)  # type: ignore[attr-defined]
+        Bz = sps.csr_matrix(B[1::6])
+        Bz.resize((len(window), n_p))
+        A.append(Bz)
         c.append(cc[1::6])
         lo.append(np.full(len(window), s.foot_clearance))
         up.append(np.full(len(window), np.inf))
         labels += [("foot clearance", float(x)) for x in window]
-    return np.vstack(A), np.concatenate(c), np.concatenate(lo), np.concatenate(up), labels
+    return sps.vstack(A, format="csr"), np.concatenate(c), np.concatenate(lo), np.concatenate(up), labels

@@ -182,8 +182,12 @@ def _qp(H: np.ndarray, grad: np.ndarray, A: sps.csr_matrix, bu: np.ndarray, bl: 
             lo = np.concatenate([bl[:n][bounded], bl[n:]])
             up = np.concatenate([bu[:n][bounded], bu[n:]])
             sense = np.where(lo == up, 5, 0).astype(np.int32)  # a fixed variable: an equality
-            z, _, flag, info = daqp.solve(np.eye(n), v, M, up, lo, sense, dual_start=np.concatenate(
-                [dual[:n][bounded], dual[n:]]), primal_tol=1e-11)  # fmt: skip
+            # the entries of z no row touches (the blocks of samples without rows here) are free:
+            # z = -v; DAQP gets the others (its work grows with the variables it holds)
+            used = np.flatnonzero(np.any(M != 0.0, axis=0))
+            z = -v
+            z[used], _, flag, info = daqp.solve(np.eye(used.size), v[used], M[:, used], up, lo, sense, dual_start=(
+                np.concatenate([dual[:n][bounded], dual[n:]])), primal_tol=1e-11)  # fmt: skip
             lam = np.zeros(n + A.shape[0])
             lam[bounded] = info["lam"][: bounded.size]
             lam[n:] = info["lam"][bounded.size :]
