@@ -155,7 +155,7 @@ def layout(builder: object, keep: np.ndarray | None = None) -> Layout:
     return Layout(b.n_params, samples, basis, rows, path, kept)  # type: ignore[arg-type,attr-defined]
 
 
-_LINEAR: dict[int, tuple[ca.Sparsity, np.ndarray, tuple[np.ndarray, np.ndarray]]] = {}
+_LINEAR: dict[int, tuple[ca.Sparsity, np.ndarray, tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]] = {}
 
 
 def _nonzeros(sp: ca.Sparsity, M: object, what: str) -> np.ndarray:
@@ -163,7 +163,8 @@ def _nonzeros(sp: ca.Sparsity, M: object, what: str) -> np.ndarray:
     cached = _LINEAR.get(id(sp))
     if cached is None or cached[0] is not sp:
         lin = _linear(sp)
-        cached = _LINEAR[id(sp)] = (sp, lin, (lin % sp.size1(), lin // sp.size1()))
+        pattern = (np.array(sp.colind(), dtype=np.int64), np.array(sp.row(), dtype=np.int64))
+        cached = _LINEAR[id(sp)] = (sp, lin, (lin % sp.size1(), lin // sp.size1()), pattern)
     lin = cached[1]
     if isinstance(M, np.ndarray):  # dense: pick the pattern's entries, count the others
         if M.shape != sp.shape:
@@ -177,6 +178,9 @@ def _nonzeros(sp: ca.Sparsity, M: object, what: str) -> np.ndarray:
     C = _csc(M)
     if C.shape != sp.shape:
         raise InputError(what, f"a {sp.size1()} x {sp.size2()} matrix (the solver's layout)", f"{C.shape}")
+    colind, row = cached[3]
+    if np.array_equal(C.indptr, colind) and np.array_equal(C.indices, row):  # the same pattern
+        return C.data.copy()
     col = np.repeat(np.arange(C.shape[1]), np.diff(C.indptr))
     mine = col * C.shape[0] + C.indices
     pos = np.searchsorted(lin, mine)

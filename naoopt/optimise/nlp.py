@@ -241,21 +241,22 @@ class Builder:
             g = self.problem.gait
             soles = self.feet_states(step)[:, :, 0:3]  # right, left
             double = self.step_times(step) - step * g.step_time < g.t2 - EPS  # the swing sole still rests
-            A_all, b_all, feet_all, seen = [], [], [], {}
-            for i in range(len(double)):
-                r_sole, l_sole = soles[i, 0], soles[i, 1]
-                stance = r_sole if step == 0 else l_sole  # single support: the stance sole alone
-                key = (
-                    (True, *np.round(l_sole, 12), *np.round(r_sole, 12))
-                    if double[i]
-                    else (False, *np.round(stance, 12))
+            # the polygon's key: double support and both soles, or the stance sole alone
+            key = np.column_stack([double, soles[:, 1], soles[:, 0]])
+            key[~double, 1:] = 0.0
+            key[~double, 1 + 3 * (1 - step) : 4 + 3 * (1 - step)] = soles[~double, step]  # the stance sole
+            _, first, which = np.unique(np.round(key, 12), axis=0, return_index=True, return_inverse=True)
+            made = [
+                halfplanes(
+                    support_polygon(self.problem.support_polygon, step, bool(double[i]), soles[i, 1], soles[i, 0])
                 )
-                if key not in seen:  # single support: the same stance sole at every sample
-                    poly = support_polygon(self.problem.support_polygon, step, bool(double[i]), l_sole, r_sole)
-                    seen[key] = halfplanes(poly)
-                A_all.append(seen[key][0])
-                b_all.append(seen[key][1])
-                feet_all.append((r_sole, l_sole, bool(double[i])))  # stance of step 0, of step 1
+                for i in first
+            ]
+            A_all = [made[j][0] for j in which.ravel()]
+            b_all = [made[j][1] for j in which.ravel()]
+            feet_all = [
+                (soles[i, 0], soles[i, 1], bool(double[i])) for i in range(len(double))
+            ]  # stance of step 0, of step 1
             self._polygon_cache[step] = (A_all, b_all, feet_all)
         return self._polygon_cache[step]
 

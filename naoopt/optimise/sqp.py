@@ -256,8 +256,11 @@ def solve(
             broken = np.setdiff1d(np.flatnonzero(_violation(lin, lbg, ubg) > 1e-9 * (1 + np.abs(lin))), rows)
             if not broken.size:
                 break
-            # the next QP starts from this one's active set (the broken rows inactive)
-            joined = np.union1d(rows, broken)
+            # the broken rows join, with every row this step moves to within REACH times its move
+            # of its bound (fewer retries: each costs DAQP a new factor of its active set); the next
+            # QP starts from this one's active set
+            near = np.flatnonzero(np.minimum(lin - lbg, ubg - lin) <= REACH * np.abs(lin - g))
+            joined = np.union1d(np.union1d(rows, broken), near)
             lam_rows = np.zeros(joined.size)
             lam_rows[np.searchsorted(joined, rows)] = info["lam"][n:]
             dual = np.concatenate([info["lam"][:n], lam_rows])
