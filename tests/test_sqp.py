@@ -79,3 +79,40 @@ def test_least_distance_qp_equals_the_qp_as_it_is(seed):
     assert np.max(np.abs(info["lam"] - info_ref["lam"])) <= 1e-8 * (1 + np.max(np.abs(info_ref["lam"])))
     # at least one row binds, or the test tests nothing
     assert np.count_nonzero(info_ref["lam"]) >= 1
+
+
+def _ldp(seed: int, k: int = 50) -> tuple[np.ndarray, ...]:
+    rng = np.random.default_rng(seed)
+    M = rng.standard_normal((k, 30))
+    v = rng.standard_normal(30)
+    up = np.abs(rng.standard_normal(k)) * 0.2
+    lo = -np.abs(rng.standard_normal(k)) * 0.2
+    return M, v, lo, up
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_the_active_set_solve_equals_daqp_when_the_guess_is_right(seed):
+    import daqp
+
+    M, v, lo, up = _ldp(seed)
+    z_ref, _, flag, info = daqp.solve(np.eye(30), v, M, up, lo, np.zeros(len(up), dtype=np.int32), primal_tol=1e-12)
+    assert flag == 1 and np.count_nonzero(info["lam"]) >= 2  # both sides bind somewhere
+    out = sqp._on_active_set(M, v, lo, up, info["lam"])
+    assert out is not None
+    z, lam = out
+    assert np.max(np.abs(z - z_ref)) <= 1e-9 * (1 + np.max(np.abs(z_ref)))
+    assert np.max(np.abs(lam - info["lam"])) <= 1e-8 * (1 + np.max(np.abs(info["lam"])))
+
+
+def test_a_wrong_active_set_is_refused_and_the_qp_still_solved():
+    import daqp
+
+    M, v, lo, up = _ldp(3)
+    _, _, _, info = daqp.solve(np.eye(30), v, M, up, lo, np.zeros(len(up), dtype=np.int32), primal_tol=1e-12)
+    wrong = info["lam"].copy()
+    active = np.flatnonzero(wrong)
+    wrong[active[0]] = 0.0  # a binding row dropped: the answer breaks it
+    assert sqp._on_active_set(M, v, lo, up, wrong) is None
+    wrong = info["lam"].copy()
+    wrong[np.flatnonzero(wrong == 0)[0]] = 1.0  # an inactive row held at its upper bound
+    assert sqp._on_active_set(M, v, lo, up, wrong) is None

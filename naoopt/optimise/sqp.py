@@ -24,10 +24,12 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cache
 
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sps
+from threadpoolctl import ThreadpoolController
 
 from ..models import Robot
 from . import library
@@ -159,6 +161,38 @@ class _Factor:
         return np.concatenate([dg, dw.ravel()])
 
 
+def _on_active_set(
+    M: np.ndarray, v: np.ndarray, lo: np.ndarray, up: np.ndarray, guess: np.ndarray
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """The least-distance QP ``min 1/2 |z|^2 + v^T z  s.t.  lo <= M z <= up`` solved on the active
+    set of the multipliers ``guess`` (DAQP's signs: > 0 an upper bound holds, < 0 a lower one):
+    ``z = -v - M_W^T lam_W`` with ``(M_W M_W^T) lam_W = -(b_W + M_W v)``, one Cholesky of the
+    active rows' Gram matrix. It is the answer, (z, lam), when its multipliers have the right signs
+    and every other row holds (the KKT conditions of a convex QP); else None. A warm SQP's active set
+    rarely changes between iterations, and this costs |W|^2 n, where DAQP's warm start refactors
+    the active set one row at a time (measured: 400 samples, 186 active rows, 5.5 ms against ~0.6)."""
+    W = np.flatnonzero(guess)
+    upper = guess[W] > 0
+    b = np.where(upper, up[W], lo[W])
+    MW = M[W]
+    try:
+        lam_W = -sla.cho_solve(sla.cho_factor(MW @ MW.T), b + MW @ v)
+    except (np.linalg.LinAlgError, ValueError):
+        return None  # dependent active rows: DAQP's business
+    scale = 1e-12 * max(1.0, float(np.max(np.abs(lam_W), initial=0.0)))
+    equal = lo[W] == up[W]
+    if not np.all(equal | np.where(upper, lam_W >= -scale, lam_W <= scale)):
+        return None
+    z = -v - MW.T @ lam_W
+    Mz = M @ z
+    tol = 1e-10 * (1.0 + np.abs(Mz))
+    if np.any(Mz < lo - tol) or np.any(Mz > up + tol):
+        return None
+    lam = np.zeros(M.shape[0])
+    lam[W] = np.where(equal, lam_W, np.where(upper, np.maximum(lam_W, 0.0), np.minimum(lam_W, 0.0)))
+    return z, lam
+
+
 def _qp(H: np.ndarray, grad: np.ndarray, A: sps.csr_matrix, bu: np.ndarray, bl: np.ndarray, dual: np.ndarray,
         n_global: int) -> tuple[np.ndarray, int, dict]:  # fmt: skip
     """The QP ``min 1/2 d^T H d + grad^T d  s.t.  bl <= [I; A] d <= bu`` (the first n bounds on d
@@ -186,8 +220,13 @@ def _qp(H: np.ndarray, grad: np.ndarray, A: sps.csr_matrix, bu: np.ndarray, bl: 
             # z = -v; DAQP gets the others (its work grows with the variables it holds)
             used = np.flatnonzero(np.any(M != 0.0, axis=0))
             z = -v
-            z[used], _, flag, info = daqp.solve(np.eye(used.size), v[used], M[:, used], up, lo, sense, dual_start=(
-                np.concatenate([dual[:n][bounded], dual[n:]])), primal_tol=1e-11)  # fmt: skip
+            start = np.concatenate([dual[:n][bounded], dual[n:]])
+            fast = _on_active_set(M[:, used], v[used], lo, up, start) if np.any(start) else None
+            if fast is not None:
+                z[used], flag, info = fast[0], 1, {"lam": fast[1], "iterations": 0}
+            else:
+                z[used], _, flag, info = daqp.solve(np.eye(used.size), v[used], M[:, used], up, lo, sense,
+                                                    dual_start=start, primal_tol=1e-11)  # fmt: skip
             lam = np.zeros(n + A.shape[0])
             lam[bounded] = info["lam"][: bounded.size]
             lam[n:] = info["lam"][bounded.size :]
@@ -200,7 +239,21 @@ def _violation(g: np.ndarray, lbg: np.ndarray, ubg: np.ndarray) -> np.ndarray:
     return np.maximum(np.maximum(lbg - g, g - ubg), 0.0)
 
 
-def solve(
+@cache
+def _blas() -> ThreadpoolController:
+    return ThreadpoolController()
+
+
+def solve(*args: object, **kwargs: object) -> SqpResult:
+    """Run the SQP (:func:`_solve`, with the same arguments) with numpy's and scipy's BLAS on one
+    thread: its matrices are small, and OpenBLAS's threads, spinning on after each call, took the
+    core the kernel's evaluation runs on (measured at 400 samples: 18 against 5.6 ms a QP, and
+    the evaluations 8 against 5.5 ms at 200)."""
+    with _blas().limit(limits=1, user_api="blas"):
+        return _solve(*args, **kwargs)  # type: ignore[arg-type]
+
+
+def _solve(
     lay: Layout,
     robot: Robot,
     P: np.ndarray,
