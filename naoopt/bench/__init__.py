@@ -162,7 +162,8 @@ def bench_optimise(
 
     1. At ``n_variants`` samples: CasADi's evaluator (exact Hessian by AD), the compiled kernel
        holding every row, and the default (compiled, working set).
-    2. Growth with the sample count (the default).
+    2. Growth with the sample count (the default), and where the solve's time goes (the compiled
+       evaluations, the QPs, the rest).
     3. Solver alternatives on the same NLP (the compiled kernel, every row): IPOPT with MUMPS, with
        MUMPS unscaled, with SPRAL, and CasADi's ``sqpmethod`` with qpOASES.
     4. Re-planning (:class:`~naoopt.optimise.Planner`) at ``n_variants`` samples: ``replans``
@@ -185,7 +186,8 @@ def bench_optimise(
         held = "/".join(str(x.get("rows", "?")) for x in rounds)
         how = "+".join(str(x.get("method", "?")).split(" ")[0] for x in rounds)
         return (
-            f"  {label}: {r.status}, {r.iterations:3d} it ({how}), setup {r.stats['t_build']:5.2f} s, "  # type: ignore[attr-defined]
+            f"  {label}: {r.status}, {r.iterations:3d} it ({how}), setup {r.stats['t_build']:5.2f} s "  # type: ignore[attr-defined]
+            f"+ {r.stats.get('t_prepare', 0.0):4.2f} s building solvers, "  # type: ignore[attr-defined]
             f"solve {r.wall_time:6.3f} s, {r.wall_time / it * 1e3:6.1f} ms per iteration; "  # type: ignore[attr-defined]
             f"rows held {held} of {r.stats.get('rows')}; objective {r.objective:.7f}"  # type: ignore[attr-defined]
         )
@@ -199,10 +201,15 @@ def bench_optimise(
     ):
         r = optimise(problem, quiet=True, robot=robot, **kw)  # type: ignore[arg-type]
         lines.append(line(label, r))
-    lines.append("2. growth (the default)")
+    lines.append("2. growth (the default); where the solve's time goes")
     for n in sizes:
         r = optimise(replace(base, samples=n), quiet=True, robot=robot)
         lines.append(line(f"{n:4d} samples", r))
+        ev, qp = r.stats.get("t_sqp_evaluations", 0.0), r.stats.get("t_sqp_qp", 0.0)
+        lines.append(
+            f"        the compiled evaluations {ev:6.3f} s, the QPs {qp:6.3f} s, the rest (row checks, "
+            f"working set, line search) {r.wall_time - ev - qp:6.3f} s; per sample {r.wall_time / n * 1e3:.2f} ms"
+        )
     lines.append(f"3. solvers on the same NLP ({n_variants} samples, compiled, every row)")
     b = Builder(problem, robot)
     x0 = b.start()

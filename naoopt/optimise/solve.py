@@ -285,12 +285,20 @@ def solve(
     x = np.asarray(x0, dtype=float)
     rounds, stats = [], {}
     t_setup = time.perf_counter() - t_start
-    wall = 0.0
+    wall = prepare = 0.0
     tol = max(1e-6, 10 * b.settings.tol)
     for k in range(MAX_ROUNDS):
         lay, P = _layout(b, keep, known, (full, P_all))
         dense_ok = lay.n_x <= SQP_MAX_VARIABLES  # the SQP's QP is dense: its cost grows as n^3
         method = "sqp" if evaluator == "compiled" and dense_ok and (k > 0 or first == "sqp") else "ipopt"
+        warm_start = bool(warm) and k == 0  # a later round starts from the last point, its multipliers anew
+        # the method's functions for this layout, built once and kept (not the solve's time)
+        t_built = time.perf_counter()
+        if method == "sqp":
+            sqp.prepare(lay, b.robot)
+        else:
+            solver(lay, b.robot, b.settings, evaluator, log == "quiet", jit, expand, WARM if warm_start else None)
+        prepare += time.perf_counter() - t_built
         t0 = time.perf_counter()
         st: dict[str, object] = {}
         sqp_iterations = 0
@@ -298,6 +306,8 @@ def solve(
             r = sqp.solve(lay, b.robot, P, x, lbg[keep], ubg[keep], lbx, ubx, lam_g[keep],
                           None if log == "quiet" else print, b.settings.max_iter, b.n_motion)  # fmt: skip
             sqp_iterations = r.iterations
+            for name, v in r.times.items():
+                stats[f"t_sqp_{name}"] = stats.get(f"t_sqp_{name}", 0.0) + v
             if r.success:
                 x, lam_x = r.x, r.lam_x
                 lam_g = np.zeros(len(lbg))
@@ -306,7 +316,6 @@ def solve(
             else:
                 method = f"ipopt (after the sqp: {r.status})"
         if not st:
-            warm_start = bool(warm) and k == 0  # a later round starts from the last point, its multipliers anew
             S = solver(lay, b.robot, b.settings, evaluator, log == "quiet", jit, expand, WARM if warm_start else None)
             args: dict[str, object] = {"x0": x, "p": P, "lbg": lbg[keep], "ubg": ubg[keep]}
             if lbx is not None:
@@ -349,6 +358,7 @@ def solve(
     stats["rows"] = int(len(lbg))
     stats["evaluator"] = evaluator
     stats["t_build"] = t_setup
+    stats["t_prepare"] = prepare
     stats["lam_g"], stats["lam_x"], stats["keep"], stats["x"] = lam_g, lam_x, np.asarray(keep), x
     bad = [
         {"constraint": labels[i][0], "t": float(labels[i][1]), "by": float(viol[i])}

@@ -22,6 +22,7 @@ falls back to IPOPT.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cache
@@ -55,6 +56,8 @@ class SqpResult:
     success: bool
     status: str
     qp_rows: list[int] = field(default_factory=list)
+    #: Where the time went (s): the compiled evaluations, the QPs (their setup included).
+    times: dict[str, float] = field(default_factory=dict)
 
 
 class _Step:
@@ -239,6 +242,16 @@ def _violation(g: np.ndarray, lbg: np.ndarray, ubg: np.ndarray) -> np.ndarray:
     return np.maximum(np.maximum(lbg - g, g - ubg), 0.0)
 
 
+def prepare(lay: Layout, robot: Robot) -> None:
+    """Build the compiled step of layout ``lay`` (kept for the process: :data:`_STEPS`) ahead of a
+    :func:`solve`."""
+    _step(lay, robot)
+
+
+def _step(lay: Layout, robot: Robot) -> _Step:
+    return _STEPS.get((lay.key(), robot.parameter_hash), lambda: _Step(lay, robot))
+
+
 @cache
 def _blas() -> ThreadpoolController:
     return ThreadpoolController()
@@ -272,7 +285,7 @@ def _solve(
     step length), as IPOPT's iteration table does; ``max_iter`` caps the iterations (at ``MAX_ITER``).
     ``n_global``: the variables before the split's 6-wide wrench blocks (default: all of them)."""
 
-    step = _STEPS.get((lay.key(), robot.parameter_hash), lambda: _Step(lay, robot))
+    step = _step(lay, robot)
     n, m = lay.n_x, len(lay.keep)
     n_global = n if n_global is None else step.blocks_from(int(n_global))
     lbx = np.full(n, -np.inf) if lbx is None else np.asarray(lbx, dtype=float)
@@ -285,7 +298,10 @@ def _solve(
     lam_x = np.zeros(n)
     d_last: np.ndarray | None = None
     last = np.inf
+    times = {"evaluations": 0.0, "qp": 0.0}
+    clock = time.perf_counter()
     f, grad, g, J, H = step(x, P)
+    times["evaluations"] += time.perf_counter() - clock
     qp_rows: list[int] = []
     if printer:
         printer("iter    objective    inf_pr   ||d||   qp rows  alpha  (Gauss-Newton SQP)")
@@ -302,9 +318,11 @@ def _solve(
             A = J[rows]
             bu = np.concatenate([np.minimum(ubx - x, BIG), np.minimum(ubg[rows] - g[rows], BIG)])
             bl = np.concatenate([np.maximum(lbx - x, -BIG), np.maximum(lbg[rows] - g[rows], -BIG)])
+            clock = time.perf_counter()
             d, flag, info = _qp(H, grad, A, bu, bl, dual, n_global)
+            times["qp"] += time.perf_counter() - clock
             if flag < 1 or not np.all(np.isfinite(d)):
-                return SqpResult(x, lam, lam_x, f, it, False, f"QP failed (DAQP exit flag {flag})", qp_rows)
+                return SqpResult(x, lam, lam_x, f, it, False, f"QP failed (DAQP exit flag {flag})", qp_rows, times)
             lin = g + J @ d
             broken = np.setdiff1d(np.flatnonzero(_violation(lin, lbg, ubg) > 1e-9 * (1 + np.abs(lin))), rows)
             if not broken.size:
@@ -329,7 +347,9 @@ def _solve(
         t = 1.0
         for _ in range(12):
             xt = x + t * d
+            clock = time.perf_counter()
             ft, gradt, gt, Jt, Ht = step(xt, P)
+            times["evaluations"] += time.perf_counter() - clock
             if np.isfinite(ft) and ft + mu * float(np.sum(_violation(gt, lbg, ubg))) <= merit0 + 1e-12 * abs(merit0):
                 break
             if t == 1.0 and np.isfinite(ft) and np.max(np.abs(d)) < 1e-4:  # next to the answer: the merit is round-off
@@ -345,5 +365,5 @@ def _solve(
             printer(f"{it:4d}  {f:.7e} {viol:.2e} {full:.2e} {rows.size:8d}  {t:.2e}")
         small = t == 1.0 and rate / (1.0 - rate) * last <= STEP_TOL * (1.0 + float(np.max(np.abs(x))))
         if small and float(np.max(_violation(g, lbg, ubg), initial=0.0)) <= FEASIBLE:
-            return SqpResult(x, lam, lam_x, f, it, True, "Solve_Succeeded", qp_rows)
-    return SqpResult(x, lam, lam_x, f, max_iter, False, "Maximum_Iterations_Exceeded", qp_rows)
+            return SqpResult(x, lam, lam_x, f, it, True, "Solve_Succeeded", qp_rows, times)
+    return SqpResult(x, lam, lam_x, f, max_iter, False, "Maximum_Iterations_Exceeded", qp_rows, times)
