@@ -44,9 +44,12 @@ def test_block_rows_equal_a_dense_cholesky():
     order = np.r_[NG:N, 0:NG]  # the factor's order: the blocks' variables, then the global ones
     L = np.linalg.cholesky(H[np.ix_(order, order)])
     M_dense = np.linalg.solve(L, A.toarray()[:, order].T).T  # A L^-T, independently
-    M = F.rows(A)
-    assert M is not None
-    assert np.max(np.abs(M - M_dense)) <= 1e-12 * np.max(np.abs(M_dense))
+    out = F.rows(A)
+    assert out is not None
+    M, cols = out
+    assert np.max(np.abs(M - M_dense[:, cols])) <= 1e-12 * np.max(np.abs(M_dense))
+    others = np.setdiff1d(np.arange(N), cols)  # the columns left out: the untouched block's, all zero
+    assert others.size == 6 and not np.any(M_dense[:, others])
     assert np.max(np.abs(F.forward(A.toarray().T).T - M_dense)) <= 1e-12 * np.max(np.abs(M_dense))
     z = rng.standard_normal(N)  # back: d = L^-T z, in the variables' order
     d = np.zeros(N)

@@ -7,17 +7,22 @@ active-set QP takes the solution's active set with it. Each iteration here evalu
 gradient, constraint rows and Jacobian and the Gauss-Newton Hessian in one compiled call
 (:mod:`~naoopt.optimise.compiled`), and solves
 
-    min_d  1/2 d^T H d + grad^T d   s.t.  lbg - g <= J d <= ubg - g,  lbx - x <= d <= ubx - x
+    min_d  1/2 d^T H d + grad^T d   s.t.  lbg - g <= J d <= ubg - g,  lbx - x <= d <= ubx - x,
 
-with DAQP (a dual active-set QP solver, warm-started with the last multipliers), holding only the
-rows within reach of the step (their slack below ``REACH`` times the change the last step made to
-them, or active): the others are checked on the linearisation after the
-QP and join it when it breaks them. Full steps, with a backtracking on the l1 merit function when
-it does not decrease. The Gauss-Newton Hessian gives linear convergence (a rate of about 0.15 per
-iteration measured on paper_walk_v5), so it stops when what is left of the variables, estimated
-as rate / (1 - rate) times the last step, is below ``STEP_TOL`` of the largest (the wrenches, N).
-When it does not converge, the caller
-falls back to IPOPT.
+holding only the rows within reach of the step (their slack below ``REACH`` times the change the
+last step made to them, or active): the others are checked on the linearisation after the QP and
+join it when it breaks them, with every row that step moves near its bound. The QP is solved as a
+least-distance problem over a block Cholesky of H (:class:`_Factor`: the split's 6x6 wrench blocks
+eliminated first; the blocks no held row touches leave the QP), first on the last active set (one
+Cholesky of its rows' Gram matrix, kept where the KKT conditions hold: :func:`_on_active_set`),
+else by DAQP (a dual active-set QP solver, warm-started with the last multipliers). Full steps,
+with a backtracking on the l1 merit function when it does not decrease. The Gauss-Newton Hessian
+gives linear convergence (a rate of about 0.15 per iteration measured on paper_walk_v5; the exact
+Hessian, tried through CasADi's evaluator from a re-plan's warm start, converged quadratically but
+took 4 iterations to the GN's 6, at the price of the dynamics' second derivatives compiled and
+evaluated at every sample, and of an indefinite QP to convexify), so it stops when what is left
+of the variables, estimated as rate / (1 - rate) times the last step, is below ``STEP_TOL`` of the
+largest (the wrenches, N). When it does not converge, the caller falls back to IPOPT.
 """
 
 from __future__ import annotations
@@ -128,10 +133,11 @@ class _Factor:
         Yg = sla.solve_triangular(self.Lg, B[:ng] - np.einsum("bki,bkm->im", self.C, Yw), lower=True)
         return np.vstack([Yw.reshape(nb * 6, -1), Yg])
 
-    def rows(self, A: sps.csr_matrix) -> np.ndarray | None:
-        """M = A L^-T (k x n, the factor's order) for constraint rows ``A`` (variables' order) that
-        each touch at most one block: O(k) work, where :meth:`forward` on A^T is O(k n). None where a
-        row touches two blocks."""
+    def rows(self, A: sps.csr_matrix) -> tuple[np.ndarray, np.ndarray] | None:
+        """(M, cols): M = (A L^-T)[:, cols] for constraint rows ``A`` (variables' order) that each
+        touch at most one block, ``cols`` the columns (the factor's order) where M can be nonzero:
+        the blocks the rows touch and the global variables. O(k) work, where :meth:`forward` on A^T
+        is O(k n). None where a row touches two blocks."""
         ng, nb = self.ng, self.nb
         k = A.shape[0]
         A = A.tocoo()
@@ -150,10 +156,13 @@ class _Factor:
         b = block[has]
         Yw = np.linalg.solve(self.Lw[b], aw[has][:, :, None])[:, :, 0]  # (rows, 6): each row's own block
         ag[has] -= np.einsum("rki,rk->ri", self.C[b], Yw)
-        M = np.zeros((k, nb * 6 + ng))
-        M[has[:, None], 6 * b[:, None] + np.arange(6)] = Yw
-        M[:, nb * 6 :] = sla.solve_triangular(self.Lg, ag.T, lower=True).T
-        return M
+        touched = np.unique(b)
+        at = np.zeros(nb, dtype=np.int64)
+        at[touched] = np.arange(touched.size)
+        M = np.zeros((k, 6 * touched.size + ng))
+        M[has[:, None], 6 * at[b][:, None] + np.arange(6)] = Yw
+        M[:, 6 * touched.size :] = sla.solve_triangular(self.Lg, ag.T, lower=True).T
+        return M, np.concatenate([(6 * touched[:, None] + np.arange(6)).ravel(), nb * 6 + np.arange(ng)])
 
     def back(self, z: np.ndarray) -> np.ndarray:
         """d = L^-T z, in the variables' own order."""
@@ -212,23 +221,26 @@ def _qp(H: np.ndarray, grad: np.ndarray, A: sps.csr_matrix, bu: np.ndarray, bl: 
         if F is not None:
             bounded = np.flatnonzero((bl[:n] > -BIG) | (bu[:n] < BIG))
             rows = sps.vstack([sps.eye(n, format="csr")[bounded], A], format="csr") if bounded.size else A
-            M = F.rows(rows)
-            if M is None:
+            # z's entries no row touches (the blocks of samples without rows here) are free, z = -v;
+            # DAQP gets the others (its work grows with the variables it holds)
+            out = F.rows(rows)
+            if out is None:
                 M = F.forward(rows.toarray().T).T
+                used = np.flatnonzero(np.any(M != 0.0, axis=0))
+                M = M[:, used]
+            else:
+                M, used = out
             v = F.forward(grad[:, None]).ravel()
             lo = np.concatenate([bl[:n][bounded], bl[n:]])
             up = np.concatenate([bu[:n][bounded], bu[n:]])
             sense = np.where(lo == up, 5, 0).astype(np.int32)  # a fixed variable: an equality
-            # the entries of z no row touches (the blocks of samples without rows here) are free:
-            # z = -v; DAQP gets the others (its work grows with the variables it holds)
-            used = np.flatnonzero(np.any(M != 0.0, axis=0))
             z = -v
             start = np.concatenate([dual[:n][bounded], dual[n:]])
-            fast = _on_active_set(M[:, used], v[used], lo, up, start) if np.any(start) else None
+            fast = _on_active_set(M, v[used], lo, up, start) if np.any(start) else None
             if fast is not None:
                 z[used], flag, info = fast[0], 1, {"lam": fast[1], "iterations": 0}
             else:
-                z[used], _, flag, info = daqp.solve(np.eye(used.size), v[used], M[:, used], up, lo, sense,
+                z[used], _, flag, info = daqp.solve(np.eye(used.size), v[used], M, up, lo, sense,
                                                     dual_start=start, primal_tol=1e-11)  # fmt: skip
             lam = np.zeros(n + A.shape[0])
             lam[bounded] = info["lam"][: bounded.size]
