@@ -207,8 +207,8 @@ def bench_optimise(
         lines.append(line(f"{n:4d} samples", r))
         ev, qp = r.stats.get("t_sqp_evaluations", 0.0), r.stats.get("t_sqp_qp", 0.0)
         lines.append(
-            f"        the compiled evaluations {ev:6.3f} s, the QPs {qp:6.3f} s, the rest (row checks, "
-            f"working set, line search) {r.wall_time - ev - qp:6.3f} s; per sample {r.wall_time / n * 1e3:.2f} ms"
+            f"        the compiled evaluations {ev:6.3f} s, the QPs {qp:6.3f} s, the rest (the SQP's own work, "
+            f"any IPOPT round) {r.wall_time - ev - qp:6.3f} s; per sample {r.wall_time / n * 1e3:.2f} ms"
         )
     lines.append(f"3. solvers on the same NLP ({n_variants} samples, compiled, every row)")
     b = Builder(problem, robot)

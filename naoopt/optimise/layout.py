@@ -155,16 +155,20 @@ def layout(builder: object, keep: np.ndarray | None = None) -> Layout:
     return Layout(b.n_params, samples, basis, rows, path, kept)  # type: ignore[arg-type,attr-defined]
 
 
-_LINEAR: dict[int, tuple[ca.Sparsity, np.ndarray, tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]] = {}
+_INDICES = Built(64)  # a pattern's linear indices, (row, column) pairs and CSC arrays, by its hash
+
+
+def _indices(sp: ca.Sparsity) -> tuple[ca.Sparsity, np.ndarray, tuple[np.ndarray, np.ndarray], tuple[np.ndarray, ...]]:
+    lin = _linear(sp)
+    pattern = (np.array(sp.colind(), dtype=np.int64), np.array(sp.row(), dtype=np.int64))
+    return sp, lin, (lin % sp.size1(), lin // sp.size1()), pattern
 
 
 def _nonzeros(sp: ca.Sparsity, M: object, what: str) -> np.ndarray:
     """The entries of ``M`` at the nonzeros of ``sp`` (raises where ``M`` has others)."""
-    cached = _LINEAR.get(id(sp))
-    if cached is None or cached[0] is not sp:
-        lin = _linear(sp)
-        pattern = (np.array(sp.colind(), dtype=np.int64), np.array(sp.row(), dtype=np.int64))
-        cached = _LINEAR[id(sp)] = (sp, lin, (lin % sp.size1(), lin // sp.size1()), pattern)
+    cached = _INDICES.get((sp.hash(), sp.shape, sp.nnz()), lambda: _indices(sp))
+    if cached[0] is not sp and cached[0] != sp:  # another pattern of the same hash
+        cached = _indices(sp)
     lin = cached[1]
     if isinstance(M, np.ndarray):  # dense: pick the pattern's entries, count the others
         if M.shape != sp.shape:
@@ -279,6 +283,7 @@ def _subset(full: Layout, lay: Layout) -> np.ndarray | None:
     idx[ol["A"] : ol["A"] + at.size] = np.where(at >= 0, of["A"] + at, -1)
     idx[ol["cA"] : ol["cA"] + kept[2].size] = of["cA"] + kept[2]
     same("dt", 1)
+    idx.flags.writeable = False  # kept for the pair of layouts
     return idx
 
 

@@ -56,7 +56,7 @@ class Builder:
         self._polygon_cache: dict[int, tuple[list[np.ndarray], list[np.ndarray], list[np.ndarray]]] = {}
         self._rows: dict[int, Rows] = {}
         self._feet_cache: dict[int, np.ndarray] = {}
-        self._basis_cache: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._basis_cache: dict[int, tuple[sps.csr_matrix, np.ndarray]] = {}
         self._rows_csr: dict[int, sps.csr_matrix] = {}
         #: Double support split: the other sole's wrench is a variable at each double-support sample.
         self.split = problem.contact.double_support == "split"

@@ -11,11 +11,9 @@ gradient, constraint rows and Jacobian and the Gauss-Newton Hessian in one compi
 
 holding only the rows within reach of the step (their slack below ``REACH`` times the change the
 last step made to them, or active): the others are checked on the linearisation after the QP and
-join it when it breaks them, with every row that step moves near its bound. The QP is solved as a
-least-distance problem over a block Cholesky of H (:class:`_Factor`: the split's 6x6 wrench blocks
-eliminated first; the blocks no held row touches leave the QP), first on the last active set (one
-Cholesky of its rows' Gram matrix, kept where the KKT conditions hold: :func:`_on_active_set`),
-else by DAQP (a dual active-set QP solver, warm-started with the last multipliers). Full steps,
+join it when it breaks them, with every row that step moves near its bound. The QP
+(:mod:`~naoopt.optimise.qp`) is solved over a block Cholesky of H, first on the last active set,
+else by DAQP (a dual active-set QP solver) warm-started with the last multipliers. Full steps,
 with a backtracking on the l1 merit function when it does not decrease. The Gauss-Newton Hessian
 gives linear convergence (a rate of about 0.15 per iteration measured on paper_walk_v5; the exact
 Hessian, tried through CasADi's evaluator from a re-plan's warm start, converged quadratically but
@@ -33,19 +31,20 @@ from dataclasses import dataclass, field
 from functools import cache
 
 import numpy as np
-import scipy.linalg as sla
 import scipy.sparse as sps
 from threadpoolctl import ThreadpoolController
 
+from ..errors import InputError
 from ..models import Robot
-from . import library
+from . import library, qp
 from .compiled import step_function
 from .layout import Built, Layout
+from .qp import BIG
 
 MAX_ITER = 40
 STEP_TOL = 2e-6
 REACH = 2.0
-BIG = 1e30  # DAQP's stand-in for an infinite bound
+RETRIES = 20  # QPs an iteration may take for the rows its steps break
 FEASIBLE = 1e-8  # the largest violation of a held row at an answer (the rows' own units)
 
 
@@ -97,7 +96,7 @@ class _Step:
 
     def blocks_from(self, n_global: int) -> int:
         """``n_global`` if the Hessian's pattern couples no two of the 6-wide blocks after it (the
-        factor's premise, :class:`_Factor`), else the whole size (no blocks)."""
+        factor's premise, :class:`~naoopt.optimise.qp.BlockFactor`), else the whole size (no blocks)."""
         rows, colind, (n, _) = self.H_index
         cols = np.repeat(np.arange(n), np.diff(colind))
         local = (rows >= n_global) & (cols >= n_global)
@@ -108,148 +107,6 @@ class _Step:
 _STEPS = Built()
 
 
-class _Factor:
-    """H = L L^T for a Hessian whose last variables come in independent 6 x 6 blocks (the split's
-    wrenches: a sample's wrench meets only its own sample's rows and cost), the blocks eliminated
-    first: O(blocks) work, where a dense Cholesky is O(n^3). With it the QP becomes a least-distance
-    problem, ``min 1/2 |z|^2 + v^T z  s.t.  bl <= A L^-T z <= bu``, ``d = L^-T z``, whose identity
-    Hessian DAQP takes at no cost (measured: 0.9 ms of setup at 498 variables against 41 ms)."""
-
-    def __init__(self, H: np.ndarray, n_global: int) -> None:
-        n, ng = H.shape[0], n_global
-        nb = (n - ng) // 6
-        self.ng, self.nb = ng, nb
-        i = np.arange(nb)
-        blocks = H[ng:, ng:].reshape(nb, 6, nb, 6)[i, :, i, :]
-        self.Lw = np.linalg.cholesky(blocks)  # (nb, 6, 6), lower
-        Hgw = H[:ng, ng:].reshape(ng, nb, 6).transpose(1, 2, 0)  # (nb, 6, ng)
-        self.C = np.linalg.solve(self.Lw, Hgw)  # L_gw's blocks, transposed: (nb, 6, ng)
-        self.Lg = np.linalg.cholesky(H[:ng, :ng] - np.einsum("bki,bkj->ij", self.C, self.C))
-
-    def forward(self, B: np.ndarray) -> np.ndarray:
-        """L^-1 B for B (n x k), in the factor's order (the blocks' variables, then the global ones)."""
-        ng, nb = self.ng, self.nb
-        Yw = np.linalg.solve(self.Lw, B[ng:].reshape(nb, 6, -1))
-        Yg = sla.solve_triangular(self.Lg, B[:ng] - np.einsum("bki,bkm->im", self.C, Yw), lower=True)
-        return np.vstack([Yw.reshape(nb * 6, -1), Yg])
-
-    def rows(self, A: sps.csr_matrix) -> tuple[np.ndarray, np.ndarray] | None:
-        """(M, cols): M = (A L^-T)[:, cols] for constraint rows ``A`` (variables' order) that each
-        touch at most one block, ``cols`` the columns (the factor's order) where M can be nonzero:
-        the blocks the rows touch and the global variables. O(k) work, where :meth:`forward` on A^T
-        is O(k n). None where a row touches two blocks."""
-        ng, nb = self.ng, self.nb
-        k = A.shape[0]
-        A = A.tocoo()
-        A.sum_duplicates()
-        inblock = A.col >= ng
-        block = np.full(k, -1)
-        b_of = (A.col[inblock] - ng) // 6
-        block[A.row[inblock]] = b_of
-        if np.any(block[A.row[inblock]] != b_of):  # a row with entries in two blocks
-            return None
-        aw = np.zeros((k, 6))
-        aw[A.row[inblock], (A.col[inblock] - ng) % 6] = A.data[inblock]
-        ag = np.zeros((k, ng))
-        ag[A.row[~inblock], A.col[~inblock]] = A.data[~inblock]
-        has = np.flatnonzero(block >= 0)
-        b = block[has]
-        Yw = np.linalg.solve(self.Lw[b], aw[has][:, :, None])[:, :, 0]  # (rows, 6): each row's own block
-        ag[has] -= np.einsum("rki,rk->ri", self.C[b], Yw)
-        touched = np.unique(b)
-        at = np.zeros(nb, dtype=np.int64)
-        at[touched] = np.arange(touched.size)
-        M = np.zeros((k, 6 * touched.size + ng))
-        M[has[:, None], 6 * at[b][:, None] + np.arange(6)] = Yw
-        M[:, 6 * touched.size :] = sla.solve_triangular(self.Lg, ag.T, lower=True).T
-        return M, np.concatenate([(6 * touched[:, None] + np.arange(6)).ravel(), nb * 6 + np.arange(ng)])
-
-    def back(self, z: np.ndarray) -> np.ndarray:
-        """d = L^-T z, in the variables' own order."""
-        nb = self.nb
-        dg = sla.solve_triangular(self.Lg.T, z[nb * 6 :], lower=False)
-        rhs = z[: nb * 6].reshape(nb, 6) - np.einsum("bki,i->bk", self.C, dg)
-        dw = np.linalg.solve(self.Lw.transpose(0, 2, 1), rhs[:, :, None])[:, :, 0]
-        return np.concatenate([dg, dw.ravel()])
-
-
-def _on_active_set(
-    M: np.ndarray, v: np.ndarray, lo: np.ndarray, up: np.ndarray, guess: np.ndarray
-) -> tuple[np.ndarray, np.ndarray] | None:
-    """The least-distance QP ``min 1/2 |z|^2 + v^T z  s.t.  lo <= M z <= up`` solved on the active
-    set of the multipliers ``guess`` (DAQP's signs: > 0 an upper bound holds, < 0 a lower one):
-    ``z = -v - M_W^T lam_W`` with ``(M_W M_W^T) lam_W = -(b_W + M_W v)``, one Cholesky of the
-    active rows' Gram matrix. It is the answer, (z, lam), when its multipliers have the right signs
-    and every other row holds (the KKT conditions of a convex QP); else None. A warm SQP's active set
-    rarely changes between iterations, and this costs |W|^2 n, where DAQP's warm start refactors
-    the active set one row at a time (measured: 400 samples, 186 active rows, 5.5 ms against ~0.6)."""
-    W = np.flatnonzero(guess)
-    upper = guess[W] > 0
-    b = np.where(upper, up[W], lo[W])
-    MW = M[W]
-    try:
-        lam_W = -sla.cho_solve(sla.cho_factor(MW @ MW.T), b + MW @ v)
-    except (np.linalg.LinAlgError, ValueError):
-        return None  # dependent active rows: DAQP's business
-    scale = 1e-12 * max(1.0, float(np.max(np.abs(lam_W), initial=0.0)))
-    equal = lo[W] == up[W]
-    if not np.all(equal | np.where(upper, lam_W >= -scale, lam_W <= scale)):
-        return None
-    z = -v - MW.T @ lam_W
-    Mz = M @ z
-    tol = 1e-10 * (1.0 + np.abs(Mz))
-    if np.any(Mz < lo - tol) or np.any(Mz > up + tol):
-        return None
-    lam = np.zeros(M.shape[0])
-    lam[W] = np.where(equal, lam_W, np.where(upper, np.maximum(lam_W, 0.0), np.minimum(lam_W, 0.0)))
-    return z, lam
-
-
-def _qp(H: np.ndarray, grad: np.ndarray, A: sps.csr_matrix, bu: np.ndarray, bl: np.ndarray, dual: np.ndarray,
-        n_global: int) -> tuple[np.ndarray, int, dict]:  # fmt: skip
-    """The QP ``min 1/2 d^T H d + grad^T d  s.t.  bl <= [I; A] d <= bu`` (the first n bounds on d
-    itself) by DAQP, as a least-distance problem where the Hessian has the split's block structure
-    (:class:`_Factor`), else as it is; ``dual`` warm-starts it."""
-    import daqp
-
-    n = H.shape[0]
-    if n_global < n:
-        try:
-            F = _Factor(H, n_global)
-        except np.linalg.LinAlgError:
-            F = None
-        if F is not None:
-            bounded = np.flatnonzero((bl[:n] > -BIG) | (bu[:n] < BIG))
-            rows = sps.vstack([sps.eye(n, format="csr")[bounded], A], format="csr") if bounded.size else A
-            # z's entries no row touches (the blocks of samples without rows here) are free, z = -v;
-            # DAQP gets the others (its work grows with the variables it holds)
-            out = F.rows(rows)
-            if out is None:
-                M = F.forward(rows.toarray().T).T
-                used = np.flatnonzero(np.any(M != 0.0, axis=0))
-                M = M[:, used]
-            else:
-                M, used = out
-            v = F.forward(grad[:, None]).ravel()
-            lo = np.concatenate([bl[:n][bounded], bl[n:]])
-            up = np.concatenate([bu[:n][bounded], bu[n:]])
-            sense = np.where(lo == up, 5, 0).astype(np.int32)  # a fixed variable: an equality
-            z = -v
-            start = np.concatenate([dual[:n][bounded], dual[n:]])
-            fast = _on_active_set(M, v[used], lo, up, start) if np.any(start) else None
-            if fast is not None:
-                z[used], flag, info = fast[0], 1, {"lam": fast[1], "iterations": 0}
-            else:
-                z[used], _, flag, info = daqp.solve(np.eye(used.size), v[used], M, up, lo, sense,
-                                                    dual_start=start, primal_tol=1e-11)  # fmt: skip
-            lam = np.zeros(n + A.shape[0])
-            lam[bounded] = info["lam"][: bounded.size]
-            lam[n:] = info["lam"][bounded.size :]
-            return F.back(z), flag, {**info, "lam": lam}
-    d, _, flag, info = daqp.solve(H, grad, A.toarray(), bu, bl, dual_start=dual, eps_prox=-1, primal_tol=1e-11)
-    return d, flag, info
-
-
 def _violation(g: np.ndarray, lbg: np.ndarray, ubg: np.ndarray) -> np.ndarray:
     return np.maximum(np.maximum(lbg - g, g - ubg), 0.0)
 
@@ -257,6 +114,8 @@ def _violation(g: np.ndarray, lbg: np.ndarray, ubg: np.ndarray) -> np.ndarray:
 def prepare(lay: Layout, robot: Robot) -> None:
     """Build the compiled step of layout ``lay`` (kept for the process: :data:`_STEPS`) ahead of a
     :func:`solve`."""
+    if not isinstance(lay, Layout):
+        raise InputError("lay", "a naoopt.optimise.layout.Layout", type(lay).__name__)
     _step(lay, robot)
 
 
@@ -269,16 +128,7 @@ def _blas() -> ThreadpoolController:
     return ThreadpoolController()
 
 
-def solve(*args: object, **kwargs: object) -> SqpResult:
-    """Run the SQP (:func:`_solve`, with the same arguments) with numpy's and scipy's BLAS on one
-    thread: its matrices are small, and OpenBLAS's threads, spinning on after each call, took the
-    core the kernel's evaluation runs on (measured at 400 samples: 18 against 5.6 ms a QP, and
-    the evaluations 8 against 5.5 ms at 200)."""
-    with _blas().limit(limits=1, user_api="blas"):
-        return _solve(*args, **kwargs)  # type: ignore[arg-type]
-
-
-def _solve(
+def solve(
     lay: Layout,
     robot: Robot,
     P: np.ndarray,
@@ -292,11 +142,39 @@ def _solve(
     max_iter: int = MAX_ITER,
     n_global: int | None = None,
 ) -> SqpResult:
-    """Run the SQP on layout ``lay`` with numbers ``P`` from ``x0`` (see the module docstring);
+    """Run the SQP on layout ``lay`` with numbers ``P`` (``lay.n_p``) from ``x0`` (``lay.n_x``),
+    the held rows' bounds ``lbg``, ``ubg`` (one per row of ``lay.keep``), the variables' ``lbx``,
+    ``ubx`` and the rows' multipliers ``lam_g`` (a warm start); see the module docstring.
     ``printer`` gets a header and a line per iteration (objective, largest violation, step, QP rows,
     step length), as IPOPT's iteration table does; ``max_iter`` caps the iterations (at ``MAX_ITER``).
-    ``n_global``: the variables before the split's 6-wide wrench blocks (default: all of them)."""
+    ``n_global``: the variables before the split's 6-wide wrench blocks (default: all of them).
 
+    numpy's and scipy's BLAS run on one thread meanwhile: the matrices are small, and OpenBLAS's
+    threads, spinning on after each call, took the core the kernel's evaluation runs on (measured
+    at 400 samples: 18 against 5.6 ms a QP, and the evaluations 8 against 5.5 ms at 200)."""
+    sizes = {"P": (P, lay.n_p), "x0": (x0, lay.n_x), "lbg": (lbg, len(lay.keep)), "ubg": (ubg, len(lay.keep)),
+             "lbx": (lbx, lay.n_x), "ubx": (ubx, lay.n_x), "lam_g": (lam_g, len(lay.keep))}  # fmt: skip
+    for name, (v, size) in sizes.items():
+        if v is not None and np.shape(v) != (size,):
+            raise InputError(name, f"{size} numbers (the layout's)", f"shape {np.shape(v)}")
+    with _blas().limit(limits=1, user_api="blas"):
+        return _solve(lay, robot, P, x0, lbg, ubg, lbx, ubx, lam_g, printer, max_iter, n_global)
+
+
+def _solve(
+    lay: Layout,
+    robot: Robot,
+    P: np.ndarray,
+    x0: np.ndarray,
+    lbg: np.ndarray,
+    ubg: np.ndarray,
+    lbx: np.ndarray | None,
+    ubx: np.ndarray | None,
+    lam_g: np.ndarray | None,
+    printer: Callable[[str], None] | None,
+    max_iter: int,
+    n_global: int | None,
+) -> SqpResult:
     step = _step(lay, robot)
     n, m = lay.n_x, len(lay.keep)
     n_global = n if n_global is None else step.blocks_from(int(n_global))
@@ -326,12 +204,15 @@ def _solve(
         moved = REACH * np.abs(J @ d_last) if d_last is not None else np.zeros(m)
         rows = np.flatnonzero((slack <= moved) | (lam != 0))
         dual = np.concatenate([lam_x, lam[rows]])
-        for _ in range(20):  # the QP on the rows within reach; rows it breaks join it
+        for retry in range(RETRIES + 1):  # the QP on the rows within reach; rows it breaks join it
+            if retry == RETRIES:
+                return SqpResult(x, lam, lam_x, f, it, False, "QP rows did not settle", qp_rows, times)
             A = J[rows]
             bu = np.concatenate([np.minimum(ubx - x, BIG), np.minimum(ubg[rows] - g[rows], BIG)])
             bl = np.concatenate([np.maximum(lbx - x, -BIG), np.maximum(lbg[rows] - g[rows], -BIG)])
             clock = time.perf_counter()
-            d, flag, info = _qp(H, grad, A, bu, bl, dual, n_global)
+            # a retry's guess is the last QP's answer, which breaks the joined rows: DAQP at once
+            d, flag, info = qp.solve(H, grad, A, bu, bl, dual, n_global, guess=retry == 0)
             times["qp"] += time.perf_counter() - clock
             if flag < 1 or not np.all(np.isfinite(d)):
                 return SqpResult(x, lam, lam_x, f, it, False, f"QP failed (DAQP exit flag {flag})", qp_rows, times)
