@@ -28,7 +28,8 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from functools import cache
+from functools import cache, wraps
+from typing import ParamSpec, TypeVar
 
 import numpy as np
 import scipy.sparse as sps
@@ -40,6 +41,9 @@ from . import library, qp
 from .compiled import step_function
 from .layout import Built, Layout
 from .qp import BIG
+
+Args = ParamSpec("Args")
+R = TypeVar("R")
 
 MAX_ITER = 40
 STEP_TOL = 2e-6
@@ -128,6 +132,20 @@ def _blas() -> ThreadpoolController:
     return ThreadpoolController()
 
 
+def _one_blas_thread(f: Callable[Args, R]) -> Callable[Args, R]:
+    """``f`` with numpy's and scipy's BLAS on one thread: the SQP's matrices are small, and
+    OpenBLAS's threads, spinning on after each call, took the core the kernel's evaluation runs on
+    (measured at 400 samples: 18 against 5.6 ms a QP, and the evaluations 8 against 5.5 ms at 200)."""
+
+    @wraps(f)
+    def limited(*args: Args.args, **kwargs: Args.kwargs) -> R:
+        with _blas().limit(limits=1, user_api="blas"):
+            return f(*args, **kwargs)
+
+    return limited
+
+
+@_one_blas_thread
 def solve(
     lay: Layout,
     robot: Robot,
@@ -148,33 +166,12 @@ def solve(
     ``printer`` gets a header and a line per iteration (objective, largest violation, step, QP rows,
     step length), as IPOPT's iteration table does; ``max_iter`` caps the iterations (at ``MAX_ITER``).
     ``n_global``: the variables before the split's 6-wide wrench blocks (default: all of them).
-
-    numpy's and scipy's BLAS run on one thread meanwhile: the matrices are small, and OpenBLAS's
-    threads, spinning on after each call, took the core the kernel's evaluation runs on (measured
-    at 400 samples: 18 against 5.6 ms a QP, and the evaluations 8 against 5.5 ms at 200)."""
+    numpy's BLAS runs on one thread meanwhile (:func:`_one_blas_thread`)."""
     sizes = {"P": (P, lay.n_p), "x0": (x0, lay.n_x), "lbg": (lbg, len(lay.keep)), "ubg": (ubg, len(lay.keep)),
              "lbx": (lbx, lay.n_x), "ubx": (ubx, lay.n_x), "lam_g": (lam_g, len(lay.keep))}  # fmt: skip
     for name, (v, size) in sizes.items():
         if v is not None and np.shape(v) != (size,):
             raise InputError(name, f"{size} numbers (the layout's)", f"shape {np.shape(v)}")
-    with _blas().limit(limits=1, user_api="blas"):
-        return _solve(lay, robot, P, x0, lbg, ubg, lbx, ubx, lam_g, printer, max_iter, n_global)
-
-
-def _solve(
-    lay: Layout,
-    robot: Robot,
-    P: np.ndarray,
-    x0: np.ndarray,
-    lbg: np.ndarray,
-    ubg: np.ndarray,
-    lbx: np.ndarray | None,
-    ubx: np.ndarray | None,
-    lam_g: np.ndarray | None,
-    printer: Callable[[str], None] | None,
-    max_iter: int,
-    n_global: int | None,
-) -> SqpResult:
     step = _step(lay, robot)
     n, m = lay.n_x, len(lay.keep)
     n_global = n if n_global is None else step.blocks_from(int(n_global))
