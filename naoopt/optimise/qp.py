@@ -97,7 +97,8 @@ def on_active_set(
     active rows' Gram matrix. It is the answer, (z, lam), when its multipliers have the right signs
     and every other row holds (the KKT conditions of a convex QP); else None. A warm SQP's active set
     rarely changes between iterations, and this costs |W|^2 n, where DAQP's warm start refactors
-    the active set one row at a time (measured: 400 samples, 186 active rows, 5.5 ms against ~0.6)."""
+    the active set one row at a time (measured at 400 samples, 186 active rows: 1.1 ms, where DAQP's
+    whole QP took 5.5-6.9 ms)."""
     W = np.flatnonzero(guess)
     upper = guess[W] > 0
     b = np.where(upper, up[W], lo[W])
