@@ -174,7 +174,7 @@ def bench_optimise(
     from ..gait import load_problem
     from ..models import load
     from ..optimise import Builder, Planner, optimise
-    from ..optimise.solve import solver
+    from ..optimise.ipopt import solver
 
     base = load_problem(problem_path)
     robot = load(base.model)

@@ -63,12 +63,16 @@ def motion_function(
     Built once per process for the same arguments (frozen dataclasses and callables; with an
     unhashable argument, every time).
     """
-    key = (robot, gait, step, hips, n_params, swing, ground or Ground())
+    return _once(_cached_motion_function, robot, gait, step, hips, n_params, swing, ground or Ground())
+
+
+def _once(cached: Callable[..., ca.Function], *key: object) -> ca.Function:
+    """``cached(*key)`` (an ``lru_cache``), built anew where an argument is unhashable."""
     try:
         hash(key)
     except TypeError:
-        return _motion_function(*key)
-    return _cached_motion_function(*key)
+        return cached.__wrapped__(*key)  # type: ignore[attr-defined]
+    return cached(*key)
 
 
 #: Threads of a mapped evaluation over many samples (each sample is evaluated alone, as serially).
@@ -83,7 +87,7 @@ def mapped(f: ca.Function, n: int) -> ca.Function:
 
 
 @lru_cache(maxsize=32)
-def _cached_mapped(
+def _cached_mapped(  # motion_function (the whole cycle) mapped over n samples
     robot: Robot,
     gait: GaitParameters,
     n: int,
@@ -93,15 +97,6 @@ def _cached_mapped(
     ground: Ground,
 ) -> ca.Function:
     return mapped(motion_function(robot, gait, None, hips, n_params, swing, ground), n)
-
-
-def _mapped_motion_function(*key: object) -> ca.Function:
-    """:func:`motion_function` (the whole cycle) mapped over ``n`` samples, built once per
-    (robot, gait, n, hips, n_params, swing, ground); built anew where one of them is unhashable."""
-    try:
-        return _cached_mapped(*key)  # type: ignore[arg-type]
-    except TypeError:  # lru_cache's hash of an unhashable argument
-        return _cached_mapped.__wrapped__(*key)  # type: ignore[arg-type]
 
 
 def _motion_function(
@@ -384,11 +379,11 @@ def sample_motion(
     t = np.arange(n) * gait.cycle_time / n
     ground = problem.ground or Ground()
     if hips is None:
-        f = _mapped_motion_function(robot, gait, n, None, 0, None, ground)
+        f = _once(_cached_mapped, robot, gait, n, None, 0, None, ground)
         out = f(t[None, :])
     else:
         fn, params = hips
-        f = _mapped_motion_function(robot, gait, n, fn, len(params), swing, ground)
+        f = _once(_cached_mapped, robot, gait, n, fn, len(params), swing, ground)
         out = f(t[None, :], np.repeat(np.asarray(params, dtype=float)[:, None], n, axis=1))
     data = {k: np.array(v).T.squeeze() for k, v in zip(f.name_out(), out)}
     data["t"] = t

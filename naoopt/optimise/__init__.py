@@ -8,8 +8,9 @@ Modules, in the order data flows: :mod:`~naoopt.optimise.settings` (the ``[optim
 :mod:`~naoopt.optimise.samples` (its outputs and the constraint rows on them) ->
 :mod:`~naoopt.optimise.nlp` (a problem's numbers) -> :mod:`~naoopt.optimise.layout` (the NLP's
 structure and parameters) and :mod:`~naoopt.optimise.compiled` (its chain-rule derivatives) ->
-:mod:`~naoopt.optimise.working_set` (which rows a solve holds) -> :mod:`~naoopt.optimise.sqp` (the
-Gauss-Newton SQP) -> :mod:`~naoopt.optimise.solve` (it, or IPOPT) and
+:mod:`~naoopt.optimise.working_set` (which rows a solve holds) -> :mod:`~naoopt.optimise.qp` (the
+SQP's QP) -> :mod:`~naoopt.optimise.sqp` (the Gauss-Newton SQP) and :mod:`~naoopt.optimise.ipopt`
+(IPOPT on the same NLP) -> :mod:`~naoopt.optimise.solve` (the working set's rounds, by either) and
 :mod:`~naoopt.optimise.planner` (warm re-planning) -> :mod:`~naoopt.optimise.result`,
 whose re-check is :mod:`~naoopt.optimise.verify`.
 """

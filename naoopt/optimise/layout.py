@@ -82,6 +82,12 @@ class Layout:
         """Entries of the parameter vector."""
         return sum(n for _, n in self.sizes)
 
+    @cached_property
+    def offsets(self) -> dict[str, int]:
+        """Where each part of the parameter vector starts."""
+        starts = np.cumsum([0, *(n for _, n in self.sizes)])
+        return {name: int(k) for (name, _), k in zip(self.sizes, starts)}
+
     def key(self) -> tuple[object, ...]:
         """A hashable identity: two problems with equal keys share a solver (computed once)."""
         return self._key
@@ -97,10 +103,7 @@ class Layout:
 
     def split(self, P: ca.MX | ca.DM) -> dict[str, ca.MX | ca.DM]:
         """The parameter vector's parts by name; B, S and A as matrices with their patterns."""
-        parts, k = {}, 0
-        for name, n in self.sizes:
-            parts[name] = P[k : k + n]
-            k += n
+        parts = {name: P[self.offsets[name] : self.offsets[name] + n] for name, n in self.sizes}
         for s in (0, 1):
             parts[f"B{s}"] = _with(self.basis[s], parts[f"B{s}"])
             parts[f"S{s}"] = _with(self.rows[s], parts[f"S{s}"])
@@ -147,11 +150,11 @@ def layout(builder: object, keep: np.ndarray | None = None) -> Layout:
     b = builder
     k0, k1, k2 = blocks(b, keep)
     basis = tuple(_pattern(b.kernel_basis(s)[0]) for s in (0, 1))  # type: ignore[attr-defined]
-    rows = tuple(_pattern(b.rows_csr(s)[k]) for s, k in ((0, k0), (1, k1)))  # type: ignore[attr-defined]
+    rows = tuple(_pattern(b.rows(s).S[k]) for s, k in ((0, k0), (1, k1)))  # type: ignore[attr-defined]
     samples = tuple(len(b.step_times(s)) for s in (0, 1))  # type: ignore[attr-defined]
     path = _pattern(b.path_rows[0][k2])  # type: ignore[attr-defined]
-    n = (b.rows(0).S.shape[0], b.rows(1).S.shape[0])  # type: ignore[attr-defined]
-    kept = tuple(int(i) for i in np.concatenate([k0, k1 + n[0], k2 + n[0] + n[1]]))
+    n0 = b.rows(0).S.shape[0]  # type: ignore[attr-defined]
+    kept = tuple(int(i) for i in np.concatenate([k0, k1 + n0, k2 + n0 + b.rows(1).S.shape[0]]))  # type: ignore[attr-defined]
     return Layout(b.n_params, samples, basis, rows, path, kept)  # type: ignore[arg-type,attr-defined]
 
 
@@ -207,20 +210,11 @@ def data(builder: object, lay: Layout) -> np.ndarray:
         B, c = b.kernel_basis(s)  # type: ignore[attr-defined]
         R = b.rows(s)  # type: ignore[attr-defined]
         parts += [_nonzeros(lay.basis[s], B, f"basis of step {s}"), c]
-        S = b.rows_csr(s)  # type: ignore[attr-defined]
-        S = S if len(k) == S.shape[0] else S[k]  # all rows: no copy
+        S = R.S if len(k) == R.S.shape[0] else R.S[k]  # all rows: no copy
         parts += [_nonzeros(lay.rows[s], S, f"constraint rows of step {s}"), R.offset[k]]
     A, c = b.path_rows[:2]  # type: ignore[attr-defined]
     parts += [b.kernel_constants(), _nonzeros(lay.path, A[k2], "path rows"), c[k2], [b.dt]]  # type: ignore[attr-defined]
     return np.concatenate([np.asarray(p, dtype=float).ravel() for p in parts])
-
-
-def _offsets(lay: Layout) -> dict[str, int]:
-    offsets, k = {}, 0
-    for name, n in lay.sizes:
-        offsets[name] = k
-        k += n
-    return offsets
 
 
 def _within(sp: ca.Sparsity, full: ca.Sparsity, rows: np.ndarray) -> np.ndarray | None:
@@ -259,30 +253,29 @@ def _subset(full: Layout, lay: Layout) -> np.ndarray | None:
     keep = np.asarray(lay.keep, dtype=np.int64)
     starts = np.cumsum([0, *n])
     kept = [keep[(keep >= starts[i]) & (keep < starts[i + 1])] - starts[i] for i in range(3)]
-    of, ol = _offsets(full), _offsets(lay)
+    of, ol = full.offsets, lay.offsets
     idx = np.full(lay.n_p, -1, dtype=np.int64)
 
-    def same(name: str, size: int) -> None:
-        idx[ol[name] : ol[name] + size] = of[name] + np.arange(size)
+    def same(name: str, at: np.ndarray) -> None:  # lay's part ``name`` is full's at ``at``
+        idx[ol[name] : ol[name] + at.size] = of[name] + at
+
+    def within(name: str, sp: ca.Sparsity, whole: ca.Sparsity, rows: np.ndarray) -> bool:
+        at = _within(sp, whole, rows)
+        if at is not None:
+            idx[ol[name] : ol[name] + at.size] = np.where(at >= 0, of[name] + at, -1)
+        return at is not None
 
     for s in (0, 1):
-        at = _within(lay.basis[s], full.basis[s], np.arange(full.basis[s].size1()))
-        if at is None:
+        if not (within(f"B{s}", lay.basis[s], full.basis[s], np.arange(full.basis[s].size1()))
+                and within(f"S{s}", lay.rows[s], full.rows[s], kept[s])):  # fmt: skip
             return None
-        idx[ol[f"B{s}"] : ol[f"B{s}"] + at.size] = np.where(at >= 0, of[f"B{s}"] + at, -1)
-        same(f"c{s}", N_L * lay.samples[s])
-        at = _within(lay.rows[s], full.rows[s], kept[s])
-        if at is None:
-            return None
-        idx[ol[f"S{s}"] : ol[f"S{s}"] + at.size] = np.where(at >= 0, of[f"S{s}"] + at, -1)
-        idx[ol[f"o{s}"] : ol[f"o{s}"] + kept[s].size] = of[f"o{s}"] + kept[s]
-    same("a", N_A)
-    at = _within(lay.path, full.path, kept[2])
-    if at is None:
+        same(f"c{s}", np.arange(N_L * lay.samples[s]))
+        same(f"o{s}", kept[s])
+    if not within("A", lay.path, full.path, kept[2]):
         return None
-    idx[ol["A"] : ol["A"] + at.size] = np.where(at >= 0, of["A"] + at, -1)
-    idx[ol["cA"] : ol["cA"] + kept[2].size] = of["cA"] + kept[2]
-    same("dt", 1)
+    same("a", np.arange(N_A))
+    same("cA", kept[2])
+    same("dt", np.arange(1))
     idx.flags.writeable = False  # kept for the pair of layouts
     return idx
 

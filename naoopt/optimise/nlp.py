@@ -57,7 +57,6 @@ class Builder:
         self._rows: dict[int, Rows] = {}
         self._feet_cache: dict[int, np.ndarray] = {}
         self._basis_cache: dict[int, tuple[sps.csr_matrix, np.ndarray]] = {}
-        self._rows_csr: dict[int, sps.csr_matrix] = {}
         #: Double support split: the other sole's wrench is a variable at each double-support sample.
         self.split = problem.contact.double_support == "split"
         c = problem.contact
@@ -200,14 +199,6 @@ class Builder:
         if step not in self._rows:
             self._rows[step] = rows(self, step)
         return self._rows[step]
-
-    def rows_csr(self, step: int) -> sps.csr_matrix:
-        """The constraint rows' matrix S of ``step`` as scipy CSR (computed once)."""
-        if step not in self._rows_csr:
-            S = self.rows(step).S.tocsr()
-            S.eliminate_zeros()
-            self._rows_csr[step] = S
-        return self._rows_csr[step]
 
     @cached_property
     def path_rows(self) -> tuple[sps.csr_matrix, np.ndarray, np.ndarray, np.ndarray, list[tuple[str, float]]]:

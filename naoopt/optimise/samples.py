@@ -35,7 +35,7 @@ _PICK = {name: _selection(name) for name, _ in Y_LAYOUT}
 class Rows:
     """The constraint rows of one step: ``g = S vec(Y) - offset`` with ``lower <= g <= upper``."""
 
-    S: sps.csr_matrix  # rows x (N_Y samples), block diagonal
+    S: sps.csr_matrix  # rows x (N_Y samples), block diagonal, no explicit zeros
     offset: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
@@ -132,6 +132,7 @@ def rows(builder: object, step: int) -> Rows:
             row0 += 2
     shape = (row0, N_Y * len(b.step_times(step)))  # type: ignore[attr-defined]
     S = sps.csr_matrix((np.concatenate(vv), (np.concatenate(rr), np.concatenate(cc))), shape=shape)
+    S.eliminate_zeros()  # a load-transfer bound of 0 at the funnel's ends: no entry (the layout's pattern)
     return Rows(S, np.concatenate(off_all), np.concatenate(lo_all), np.concatenate(up_all), labels)
 
 

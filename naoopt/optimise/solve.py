@@ -1,33 +1,25 @@
-"""Solving the NLP with IPOPT through CasADi, from the Hermite fit of the paper's torso splines
-or (``[optimise] start = "preview"``) of the preview-control gait's hips.
-
-Evaluators: ``"compiled"`` (the default) evaluates the per-sample kernel as compiled C, one
-library per model (:mod:`~naoopt.optimise.library`), with the chain-rule derivatives and the
-Gauss-Newton Hessian of :mod:`~naoopt.optimise.compiled`; ``"casadi"`` evaluates the same NLP with
-CasADi's virtual machine and its exact AD Hessian (the reference: both reach the same optimum).
-A solver is built once per layout (:class:`~naoopt.optimise.layout.Layout`), evaluator and
-options and kept for the process: a problem with the same layout (other step length, step time,
-weights, limits, ground) reuses it, with its numbers as the NLP's parameters.
+"""Solving the NLP, from the Hermite fit of the paper's torso splines or (``[optimise] start =
+"preview"``) of the preview-control gait's hips: a working set of rows
+(:mod:`~naoopt.optimise.working_set`) grown round by round, each round solved by the Gauss-Newton
+SQP (:mod:`~naoopt.optimise.sqp`, the default) or IPOPT (:mod:`~naoopt.optimise.ipopt`, where the
+SQP does not converge, with ``method="ipopt"`` and with the ``casadi`` evaluator). A round's
+solver is built once per layout (:class:`~naoopt.optimise.layout.Layout`) and kept for the
+process: a problem with the same layout (other step length, step time, weights, limits, ground)
+reuses it, with its numbers as the NLP's parameters.
 """
 
 from __future__ import annotations
 
-import re
-import sys
 import time
-from collections.abc import Iterator
-from contextlib import contextmanager
-from typing import TextIO
 
-import casadi as ca
 import numpy as np
 
 from ..errors import InputError
 from ..gait import PreviewGait, Problem, preview_gaits
 from ..models import Robot
-from . import library, working_set
-from .compiled import derivatives
-from .layout import Built, Layout, graph, subset
+from . import sqp, working_set
+from .ipopt import WARM, all_rows, ipopt_log, solver
+from .layout import Layout, subset
 from .nlp import Builder
 from .result import Result
 from .settings import Settings
@@ -35,42 +27,6 @@ from .settings import Settings
 EVALUATORS = ("compiled", "casadi")
 #: The first round's method: the Gauss-Newton SQP, or IPOPT.
 METHODS = ("sqp", "ipopt")
-#: IPOPT's iteration table (its header and rows): what the log keeps unless verbose.
-_ITERATION = re.compile(r"^\s*(iter\s+objective|\d+[rR]?\s+[-+0-9.eE]+\s)")
-_SOLVERS = Built()  # one per layout, model, evaluator and options
-
-
-class _IterationLines:
-    """A stand-in for ``sys.stdout`` that passes IPOPT's iteration lines only."""
-
-    def __init__(self, out: TextIO) -> None:
-        self.out, self.buffer = out, ""
-
-    def write(self, text: str) -> int:
-        self.buffer += text
-        *lines, self.buffer = self.buffer.split("\n")
-        for line in lines:
-            if _ITERATION.match(line):
-                self.out.write(line + "\n")
-        return len(text)
-
-    def flush(self) -> None:
-        self.out.flush()
-
-
-@contextmanager
-def ipopt_log(level: str) -> Iterator[None]:
-    """``"iterations"``: only IPOPT's iteration table reaches stdout (no banner, no statistics);
-    ``"verbose"`` or ``"quiet"``: as IPOPT prints it (nothing when quiet)."""
-    if level != "iterations":
-        yield
-        return
-    old = sys.stdout
-    sys.stdout = _IterationLines(old)  # type: ignore[assignment]
-    try:
-        yield
-    finally:
-        sys.stdout = old
 
 
 def evaluator_of(evaluator: str | None, compiled: bool | None) -> str:
@@ -86,87 +42,15 @@ def evaluator_of(evaluator: str | None, compiled: bool | None) -> str:
     return evaluator
 
 
-#: IPOPT's options of a warm start (a re-plan, a working set's next round): the multipliers of the
-#: last solution are kept and its point is barely pushed into the interior.
-WARM = {
-    "warm_start_init_point": "yes",
-    "warm_start_bound_push": 1e-9,
-    "warm_start_bound_frac": 1e-9,
-    "warm_start_slack_bound_push": 1e-9,
-    "warm_start_slack_bound_frac": 1e-9,
-    "warm_start_mult_bound_push": 1e-9,
-    "mu_init": 1e-6,
-}
-#: The SQP (its QP's constraint matrix is dense, rows x variables) runs up to this many variables,
-#: IPOPT's sparse KKT above. Measured on paper_walk_v5: 200 samples (258 variables, most of them
-#: the double-support wrenches) 0.20 s, 400 samples (498) 0.53 s, against 2.4 s with IPOPT.
+#: The SQP (its QP is dense, rows x variables) runs up to this many variables, IPOPT's sparse KKT
+#: above. Measured on paper_walk_v5: 400 samples (504 variables, most of them the double-support
+#: wrenches) 0.23-0.32 s with the SQP, 2.4 s with IPOPT.
 SQP_MAX_VARIABLES = 1000
 #: Rounds of the working set before a solve gives up adding rows.
 MAX_ROUNDS = 8
 #: A row outside the working set joins it when violated by more than this: the dropped rows hold
 #: exactly at the answer (to round-off), so that it is the full problem's optimum.
 GROW = 1e-9
-
-
-def solver(
-    lay: Layout,
-    robot: Robot,
-    settings: Settings,
-    evaluator: str = "compiled",
-    quiet: bool = False,
-    jit: bool = False,
-    expand: bool = False,
-    options: dict[str, object] | None = None,
-) -> ca.Function:
-    """The IPOPT solver of layout ``lay`` (built, or the one built before for the same layout,
-    model, evaluator and options). Its parameter ``p`` takes :meth:`Builder.data`."""
-    extra = dict(options or {})
-    key = (lay.key(), robot.parameter_hash, evaluator, quiet, jit, expand, settings.tol, settings.max_iter,
-           repr(sorted(extra.items())))  # fmt: skip
-    return _SOLVERS.get(key, lambda: _build_solver(lay, robot, settings, evaluator, quiet, jit, expand, extra))
-
-
-def _build_solver(lay: Layout, robot: Robot, settings: Settings, evaluator: str, quiet: bool, jit: bool,
-                  expand: bool, extra: dict[str, object]) -> ca.Function:  # fmt: skip
-    x, P = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", lay.n_p)
-    fns = library.functions(robot) if evaluator == "compiled" else library.symbolic(robot)
-    f, g = graph(lay, (fns["nlp_y0"], fns["nlp_y1"]), x, P)
-    opts: dict[str, object] = {
-        "ipopt": {
-            "tol": settings.tol,
-            "max_iter": settings.max_iter,
-            "print_level": 0 if quiet else 5,
-            "sb": "yes",
-            "mu_strategy": "adaptive",
-            # the quantities are already O(1) in SI units; IPOPT's gradient-based scaling doubled
-            # the iterations on the paper's problem (29 -> 15 without it, same optimum)
-            "nlp_scaling_method": "none",
-            **extra,
-        },
-        "print_time": False,
-        "show_eval_warnings": False,  # IPOPT's trial points where a leg overstretches (NaN): it backtracks
-        "expand": expand,
-    }
-    if jit:
-        opts.update({"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O1"], "verbose": False}})
-    if evaluator == "compiled":
-        opts.update(derivatives(lay, fns, g.shape[0]))
-        opts.update({"calc_lam_p": False, "calc_lam_x": False, "bound_consistency": False, "expand": False})
-    return ca.nlpsol("torso", "ipopt", {"x": x, "p": P, "f": f, "g": g}, opts)
-
-
-_ROWS = Built()
-
-
-def all_rows(lay: Layout, robot: Robot, evaluator: str = "compiled") -> ca.Function:
-    """(x, p) -> (f, g): the objective and every row of layout ``lay`` (the working set's check)."""
-
-    def build() -> ca.Function:
-        x, P = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", lay.n_p)
-        fns = library.functions(robot) if evaluator == "compiled" else library.symbolic(robot)
-        return ca.Function("rows", [x, P], list(graph(lay, (fns["nlp_y0"], fns["nlp_y1"]), x, P)))
-
-    return _ROWS.get((lay.key(), robot.parameter_hash, evaluator), build)
 
 
 def optimise(
@@ -269,8 +153,6 @@ def solve(
     (The ``casadi`` evaluator runs IPOPT only.) ``lbx``, ``ubx``: bounds on the variables (a
     fixed start state). ``layouts``: the caller's layouts of earlier solves, reused where the
     structure is the same (a planner's)."""
-    from . import sqp
-
     t_start = time.perf_counter() if t_build is None else t_build
     known = {} if layouts is None else layouts
     lbg, ubg, labels = b.bounds()
@@ -293,11 +175,12 @@ def solve(
         method = "sqp" if evaluator == "compiled" and dense_ok and (k > 0 or first == "sqp") else "ipopt"
         warm_start = bool(warm) and k == 0  # a later round starts from the last point, its multipliers anew
         # the method's functions for this layout, built once and kept (not the solve's time)
+        ipopt = (lay, b.robot, b.settings, evaluator, log == "quiet", jit, expand, WARM if warm_start else None)
         t_built = time.perf_counter()
         if method == "sqp":
             sqp.prepare(lay, b.robot)
         else:
-            solver(lay, b.robot, b.settings, evaluator, log == "quiet", jit, expand, WARM if warm_start else None)
+            solver(*ipopt)
         prepare += time.perf_counter() - t_built
         t0 = time.perf_counter()
         st: dict[str, object] = {}
@@ -316,7 +199,7 @@ def solve(
             else:
                 method = f"ipopt (after the sqp: {r.status})"
         if not st:
-            S = solver(lay, b.robot, b.settings, evaluator, log == "quiet", jit, expand, WARM if warm_start else None)
+            S = solver(*ipopt)  # kept from above, or built now (after the SQP)
             args: dict[str, object] = {"x0": x, "p": P, "lbg": lbg[keep], "ubg": ubg[keep]}
             if lbx is not None:
                 args.update({"lbx": lbx, "ubx": ubx})

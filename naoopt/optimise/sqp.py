@@ -73,8 +73,14 @@ class _Step:
 
     def __init__(self, lay: Layout, robot: Robot) -> None:
         self.fn, J_sp, H_sp = step_function(lay, library.functions(robot))
-        self.J_index = (np.array(J_sp.row()), np.array(J_sp.colind()), J_sp.shape)
         self.H_index = (np.array(H_sp.row()), np.array(H_sp.colind()), H_sp.shape)
+        # J's nonzeros come in CasADi's column order: its CSR pattern and the permutation into it
+        # once (sorting them at every call cost a CSC matrix and its conversion)
+        ones = sps.csc_matrix((np.arange(1.0, J_sp.nnz() + 1), J_sp.row(), J_sp.colind()), shape=J_sp.shape).tocsr()
+        self.J_csr = (ones.indices, ones.indptr, J_sp.shape)
+        self.J_order = ones.data.astype(np.int64) - 1
+        rows, colind, _ = self.H_index
+        self.H_at = (rows, np.repeat(np.arange(H_sp.size2()), np.diff(colind)))  # upper triangle
         # evaluated in place on numpy arrays (CasADi's buffer interface: no conversions)
         self.args = [np.zeros(self.fn.nnz_in(i)) for i in range(2)]
         self.res = [np.zeros(self.fn.nnz_out(i)) for i in range(5)]
@@ -90,13 +96,13 @@ class _Step:
         self.args[0][:] = x
         self.args[1][:] = P
         self.run()
-        f, grad, g, J, H = (r.copy() for r in self.res)
-        r, c, shape = self.J_index
-        J = sps.csc_matrix((J, r, c), shape=shape)
-        r, c, shape = self.H_index
-        Hd = sps.csc_matrix((H, r, c), shape=shape).toarray()
-        Hd = Hd + np.triu(Hd, 1).T
-        return float(f[0]), grad, g, J.tocsr(), Hd
+        f, grad, g, J, H = self.res
+        indices, indptr, shape = self.J_csr
+        Jr = sps.csr_matrix((J[self.J_order], indices, indptr), shape=shape)
+        Hd = np.zeros(self.H_index[2])
+        Hd[self.H_at] = H
+        Hd.T[self.H_at] = H  # the lower triangle (the diagonal written twice, the same)
+        return float(f[0]), grad.copy(), g.copy(), Jr, Hd
 
     def blocks_from(self, n_global: int) -> int:
         """``n_global`` if the Hessian's pattern couples no two of the 6-wide blocks after it (the

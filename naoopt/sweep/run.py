@@ -151,7 +151,8 @@ def _prepare(sweep: Sweep, folder: Path, rows: list[dict[str, object]]) -> None:
 
 def _compiled_keys(points: list[Point]) -> dict[str, str]:
     """Each point's compiled library (one per model: every gait, weight and limit shares it)."""
-    return {p.name: models.load(p.problem.model).name for p in points}
+    names = {spec: models.load(spec).name for spec in {p.problem.model for p in points}}  # each model read once
+    return {p.name: names[p.problem.model] for p in points}
 
 
 def _run(
