@@ -202,6 +202,7 @@ def _compare(args: argparse.Namespace) -> int:
 
     from .errors import InputError
     from .results.pipeline import table
+    from .results.report import read_summary
 
     if args.markdown:
         from .results.tables import markdown
@@ -214,7 +215,7 @@ def _compare(args: argparse.Namespace) -> int:
     if not path.is_file():
         raise InputError("folder", "a results folder with a summary.json (from 'naoopt optimise')", str(args.folder[0]))
     try:
-        summary = json.loads(path.read_text())
+        summary = read_summary(path.parent)
         print(table(summary))
         if summary.get("simulation"):
             from .simulate.report import table as simulation_table
@@ -222,6 +223,20 @@ def _compare(args: argparse.Namespace) -> int:
             print(simulation_table(summary))
     except (json.JSONDecodeError, KeyError, TypeError) as exc:
         raise InputError("folder", f"a readable summary.json ({exc})", str(path)) from None
+    return 0
+
+
+def _regenerate(args: argparse.Namespace) -> int:
+    from .regenerate import check, regenerate
+
+    if args.check:
+        stale = check(args.root)
+        for s in stale:
+            print(f"stale: {s}")
+        print(f"{len(stale)} stale" if stale else "nothing is stale")
+        return 1 if stale else 0
+    ran = regenerate(args.root, everything=args.all, progress=lambda line: print(line, flush=True))
+    print(f"regenerated {len(ran)}: " + ", ".join(ran) if ran else "nothing was stale (--all runs every step)")
     return 0
 
 
@@ -368,6 +383,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--no-plots", action="store_true", help="write no figures (the summary, and the video if asked, only)"
     )
     sim.set_defaults(func=_simulate)
+    rg = sub.add_parser(
+        "regenerate", help="regenerate results/, codegen/ and docs/img/ from the code (what is stale, or --all)"
+    )
+    rg.add_argument("--check", action="store_true", help="list what is stale and exit 1 if anything is; run nothing")
+    rg.add_argument("--all", action="store_true", help="run every step, stale or not (sweeps from scratch)")
+    rg.add_argument("--root", default=".", help="the repository's folder (default: the current folder)")
+    rg.set_defaults(func=_regenerate)
     b = sub.add_parser("bench", help="benchmarks measured side by side")
     b.add_argument("what", choices=["kinematics", "dynamics", "codegen", "optimise", "preview", "simulate", "sweep"])
     b.add_argument("--model", default=None, help="paper, nao_v5 or a URDF (default: nao_v5; dynamics: both)")
@@ -390,3 +412,9 @@ def main(argv: list[str] | None = None) -> int:
     except NaooptError as exc:
         print(f"naoopt: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader went away (naoopt compare ... | head): end quietly
+        import os
+
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # no second error when Python flushes stdout at exit
+        return 0

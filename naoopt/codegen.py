@@ -16,7 +16,9 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import os
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -29,6 +31,22 @@ from .errors import CompilerError, InputError, ModelError
 from .models import Robot
 
 DEFAULT_FLAGS = ("-O2",)
+#: The package files the library's code is generated from (a change makes committed sources stale).
+GENERATOR_FILES = (
+    "codegen.py",
+    "kinematics/dh.py",
+    "kinematics/forward.py",
+    "kinematics/inverse.py",
+    "dynamics/contact.py",
+    "dynamics/derivatives.py",
+    "dynamics/lagrange.py",
+    "dynamics/rnea.py",
+    "models/tree.py",
+    "_spatial.py",
+)
+#: Relative tolerance on the numbers of two generated sources that are otherwise the same text.
+SOURCE_RTOL = 1e-12
+_NUMBER = re.compile(r"(?<![A-Za-z_0-9.])[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?")
 UNITS = {
     "q": "rad",
     "qd": "rad/s",
@@ -135,6 +153,7 @@ def generate(
             "joint_names": list(robot.joint_names),
             "parameters": _parameters(robot),
             "parameters_sha256": robot.parameter_hash,
+            "generator_sha256": generator_hash(GENERATOR_FILES),
             "casadi_version": ca.__version__,
             "flags": list(flags),
         }
@@ -146,6 +165,49 @@ def generate(
 
     atomic_folder(out, fill)
     return out
+
+
+def generator_hash(files: tuple[str, ...]) -> str:
+    """The hash of CasADi's version and of the package files ``files`` (paths below ``naoopt/``):
+    what a generated source depends on besides the model."""
+    root = Path(__file__).resolve().parent
+    h = hashlib.sha256(ca.__version__.encode())
+    for name in files:
+        h.update((root / name).read_bytes())
+    return h.hexdigest()[:24]
+
+
+def stale(folder: object, robot: Robot) -> list[str]:
+    """Why the generated folder ``folder`` is not what :func:`generate` writes for ``robot`` today
+    (empty when it is fresh), from its manifest alone: the model's identity, the generator's code
+    and CasADi's version, and the source's hash. Fast: nothing is generated."""
+    path = Path(os.fspath(folder)) / "manifest.json"  # type: ignore[arg-type]
+    if not path.is_file():
+        return [f"{path} is missing"]
+    m = json.loads(path.read_text())
+    reasons = []
+    if m.get("model") != robot.name:
+        reasons.append(f"model {m.get('model')!r}, not {robot.name!r}")
+    if m.get("parameters_sha256") != robot.parameter_hash:
+        reasons.append("the model's parameters changed (parameters_sha256)")
+    if m.get("generator_sha256") != generator_hash(GENERATOR_FILES):
+        reasons.append("the generator's code or CasADi's version changed (generator_sha256)")
+    source = path.parent / str(m.get("source", ""))
+    if not source.is_file() or hashlib.sha256(source.read_bytes()).hexdigest() != m.get("source_sha256"):
+        reasons.append(f"{source.name} is not the source the manifest names (source_sha256)")
+    return reasons
+
+
+def same_source(a: str, b: str, rtol: float = SOURCE_RTOL) -> bool:
+    """Whether two generated texts are the same but for the last digits of their numbers (each
+    pair of numbers within ``rtol`` of each other, relative): the constants of a source computed
+    on another machine (another numpy, another libm) differ in the last bits."""
+    if a == b:
+        return True
+    if _NUMBER.sub("#", a) != _NUMBER.sub("#", b):
+        return False
+    xs, ys = _NUMBER.findall(a), _NUMBER.findall(b)
+    return all(x == y or math.isclose(float(x), float(y), rel_tol=rtol, abs_tol=1e-300) for x, y in zip(xs, ys))
 
 
 def _c_name(name: str) -> str:

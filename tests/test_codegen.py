@@ -6,6 +6,7 @@ import json
 import os
 import shutil
 import subprocess
+from dataclasses import replace
 from pathlib import Path
 
 import casadi as ca
@@ -64,17 +65,51 @@ def test_compiled_functions_match_symbolic(built: tuple[str, dict, dict]) -> Non
 
 
 def test_committed_sources_are_fresh(tmp_path: Path) -> None:
-    """codegen/<model>/ must equal what 'naoopt codegen --model <model>' writes now."""
+    """codegen/<model>/ must equal what 'naoopt codegen --model <model>' writes now (the numbers of
+    the C source to 1e-12 relative: another numpy or libm changes their last digits, nothing else)."""
     for name, make in MODELS.items():
         folder = ROOT / "codegen" / name
         manifest = json.loads((folder / "manifest.json").read_text())
         if manifest["casadi_version"] != ca.__version__:
             pytest.skip(f"committed with casadi {manifest['casadi_version']}, running {ca.__version__}")
+        assert codegen.stale(folder, make()) == [], f"codegen/{name}: run 'naoopt codegen --model {name} --no-compile'"
         fresh = codegen.generate(make(), tmp_path / name, manifest["support"], compile_library=False)
         for path in sorted(fresh.iterdir()):
-            assert path.read_text() == (folder / path.name).read_text(), (
+            if path.name == "manifest.json":  # its hashes are checked by stale(); its numbers here
+                got, want = json.loads(path.read_text()), manifest
+                got.pop("source_sha256"), want.pop("source_sha256")
+                assert codegen.same_source(json.dumps(got, indent=1), json.dumps(want, indent=1)), name
+                continue
+            assert codegen.same_source(path.read_text(), (folder / path.name).read_text()), (
                 f"codegen/{name}/{path.name} is stale: run 'naoopt codegen --model {name} --no-compile'"
             )
+
+
+def test_a_stale_codegen_folder_is_caught(tmp_path: Path) -> None:
+    """One inertia changed (by 1e-6 relative): the committed folder is stale for that model, and
+    a folder generated from it differs from the committed one by more than the tolerance."""
+    robot = models.nao_v5()
+    j = robot.joints[9]
+    inertia = (j.body.inertia[0] * (1 + 1e-6), *j.body.inertia[1:])
+    other = replace(robot, joints=(*robot.joints[:9], replace(j, body=replace(j.body, inertia=inertia)),
+                                   *robot.joints[10:]))  # fmt: skip
+    folder = ROOT / "codegen" / "nao_v5"
+    assert codegen.stale(folder, other) == ["the model's parameters changed (parameters_sha256)"]
+    assert codegen.stale(folder, robot) == []
+    out = codegen.generate(other, tmp_path / "other", "r_sole", compile_library=False)
+    assert not codegen.same_source((out / "naoopt_nao_v5.c").read_text(), (folder / "naoopt_nao_v5.c").read_text())
+    copy = tmp_path / "copy"
+    shutil.copytree(folder, copy)
+    (copy / "naoopt_nao_v5.c").write_text((copy / "naoopt_nao_v5.c").read_text() + "/* edited */\n")
+    assert codegen.stale(copy, robot) == ["naoopt_nao_v5.c is not the source the manifest names (source_sha256)"]
+
+
+def test_same_source_tolerates_the_last_digits_only() -> None:
+    a = "w0 = 1.2345678901234567e-01; w1 = (w0*3.); f(2);"
+    assert codegen.same_source(a, a.replace("1.2345678901234567e-01", "1.2345678901234569e-01"))
+    assert not codegen.same_source(a, a.replace("1.2345678901234567e-01", "1.2345678901e-01"))
+    assert not codegen.same_source(a, a.replace("w1", "w2"))
+    assert not codegen.same_source(a, a.replace("f(2)", "f(3)"))
 
 
 def test_manifest(built: tuple[str, dict, dict]) -> None:

@@ -132,3 +132,12 @@ def test_kernel_rejects_a_bad_step():
     with pytest.raises(InputError, match="step"):
         kernel.sample(models.paper(), 2)
     assert isinstance(kernel.jacobian(models.paper(), 0), ca.Function)
+
+
+def test_the_committed_kernel_is_stale_for_a_changed_inertia():
+    """One torso inertia changed by 1e-6 relative: the committed kernel of nao_v5 is not used for it."""
+    robot = models.load("nao_v5")
+    t = robot.torso
+    other = replace(robot, torso=replace(t, inertia=(t.inertia[0] * (1 + 1e-6), *t.inertia[1:])))
+    assert library.stale(library.COMMITTED / "nao_v5", robot) == []
+    assert library.stale(library.COMMITTED / "nao_v5", other) == ["the model's parameters changed (parameters_sha256)"]

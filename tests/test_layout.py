@@ -19,7 +19,7 @@ import naoopt
 ROOT = Path(naoopt.__file__).parent
 #: The layers, lowest first: a module may import from its own layer and those below it only.
 LAYERS = (
-    ("errors", "_validate", "_spatial", "_files"),
+    ("errors", "_validate", "_spatial", "_files", "_canonical"),
     ("models",),
     ("kinematics",),
     ("dynamics",),
@@ -29,7 +29,7 @@ LAYERS = (
     ("simulate",),
     ("sweep",),
     ("export",),
-    ("bench", "cli", "__main__"),
+    ("bench", "regenerate", "cli", "__main__"),
 )
 
 

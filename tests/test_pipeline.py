@@ -69,12 +69,16 @@ def test_successful_run_folder(runs):
 
 def test_summary_json(runs):
     s = json.loads((runs.target / "summary.json").read_text())
-    assert s == json.loads(json.dumps(runs.summary))  # what run_optimise returned is what it wrote
+    returned = json.loads(json.dumps(runs.summary))
+    timing = returned.pop("timing")  # the wall times go to timing.json, not to summary.json
+    assert s == returned  # what run_optimise returned is what it wrote
+    assert json.loads((runs.target / "timing.json").read_text()) == timing
+    assert timing["solver"]["wall_time"] > 0
     assert s["problem"] == NAME and s["samples"] == N
     sv = s["solver"]
     assert sv["status"] == "Solve_Succeeded" and sv["success"] is True
     assert isinstance(sv["iterations"], int) and sv["iterations"] > 0
-    assert sv["wall_time"] > 0
+    assert "wall_time" not in sv and "timings" not in sv
     assert math.isfinite(sv["objective"])
     assert s["violations"] == []
     for which in ("baseline", "optimised"):

@@ -81,7 +81,9 @@ def test_a_sweep_writes_a_folder_per_point_a_table_and_plots(grid_sweep):
     assert grid_sweep.run.ok and sorted(grid_sweep.run.ran) == sorted(POINTS)
     for name in POINTS:
         info = json.loads((folder / name / "point.json").read_text())
-        assert info["status"] == "solved" and info["worker"].startswith("tcp://127.0.0.1:")
+        timing = json.loads((folder / name / "timing.json").read_text())
+        assert info["status"] == "solved" and timing["worker"].startswith("tcp://127.0.0.1:")
+        assert "worker" not in info and "point_time" not in info and timing["point_time"] > 0
         for f in ("summary.json", "optimised.csv", "baseline.csv", "zmp.png", f"{name}.toml"):
             assert (folder / name / f).is_file(), f
     with open(folder / "sweep.csv", newline="") as fh:
@@ -174,7 +176,7 @@ def test_scheduler_runs_the_points_on_the_clusters_workers(held_out_sweep):
     assert f"on the cluster at {s.address} (2 worker threads)" in s.stdout
     assert s.address.startswith("tcp://127.0.0.1:") and all(w.startswith("tcp://127.0.0.1:") for w in s.workers)
     for name in ("centre", "infeasible.failed"):
-        assert json.loads((s.folder / name / "point.json").read_text())["worker"] in s.workers
+        assert json.loads((s.folder / name / "timing.json").read_text())["worker"] in s.workers
     assert all(code is not None for code in s.stopped), "the scheduler and worker processes were stopped"
 
 

@@ -48,7 +48,7 @@ def bench_sweep(
             run = run_sweep(path, root / f"w{w}", workers=w, progress=lambda line: None)
             walls[w] = time.perf_counter() - t0
             load[w] = os.getloadavg()[0]
-            rows = read_table(run.folder / "sweep.csv")
+            rows = read_table(run.folder / "timing.csv")  # the wall times (sweep.csv holds none)
             inside[w] = sum(float(r["point_time"]) for r in rows)
             solved[w] = run.solved
         t0 = time.perf_counter()

@@ -178,6 +178,7 @@ def write_library(lib: GaitLibrary, out: object, acc: dict[str, object] | None =
         "gaits": [{"name": g.name, "step_length": g.step_length, "step_time": g.step_time} for g in lib.gaits],
         "missing": list(lib.missing),
         "accuracy": acc,
+        "keys": source_keys(lib),
     }
 
     target = Path(str(out))
@@ -194,6 +195,18 @@ def write_library(lib: GaitLibrary, out: object, acc: dict[str, object] | None =
         (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n")
 
     return atomic_folder(target, fill)
+
+
+def source_keys(lib: GaitLibrary) -> dict[str, object]:
+    """The key of each gait's sweep point (``point.json -> key``, None where the folder has none):
+    what ``naoopt regenerate --check`` compares with the sweep file's points."""
+    keys: dict[str, object] = {}
+    for g in lib.gaits:
+        try:
+            keys[g.name] = json.loads((Path(g.folder) / "point.json").read_text()).get("key")
+        except (OSError, ValueError):
+            keys[g.name] = None
+    return keys
 
 
 def _is_export(folder: Path) -> bool:

@@ -47,7 +47,8 @@ def motion_function(
     """``t`` (and ``p``) -> joint motion, dynamics and positions along the gait (all exact, by AD).
 
     Args:
-        robot, gait: The model and the gait (its foot trajectories, and its torso unless ``hips``).
+        robot: The model.
+        gait: The gait (its foot trajectories, and its torso unless ``hips``).
         step: Build one step only (0: right stance, 1: left stance) instead of the whole cycle.
         hips: ``(t, p)`` -> the hip midpoint in the world, replacing the torso splines; ``p``
             (``n_params``) becomes the function's second input (the optimiser's variables).
@@ -341,7 +342,8 @@ def analyse(
 
     Args:
         problem: The problem (model, gait, samples, support polygon, knee margin).
-        robot, gait: Override the problem's.
+        robot: Override the problem's model.
+        gait: Override the problem's gait.
         samples: Override the problem's sample count (e.g. a denser check).
         hips: ``(fn, p)``: a torso trajectory ``fn(t, p)`` (hip midpoint in the world) with its
             parameters, replacing the gait's torso splines (an optimised gait).

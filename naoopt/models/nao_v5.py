@@ -292,9 +292,9 @@ _UPPER_BODY = (
 
 def nao_v5() -> Robot:
     """NAO H25 V5's legs, head and arms lumped into the torso (see the module docstring)."""
-    torso = Inertia()
-    for _, xyz, mass, com, inertia in _UPPER_BODY:
-        torso = torso + Inertia(mass, com, inertia).transformed(Placement(xyz).matrix)
+    torso = Inertia.lump(
+        Inertia(mass, com, inertia).transformed(Placement(xyz).matrix) for _, xyz, mass, com, inertia in _UPPER_BODY
+    )
     joints = []
     for i, (name, xyz, axis, lower, upper, effort, velocity, mass, com, inertia) in enumerate(_LEGS):
         parent = None if i % 6 == 0 else _LEGS[i - 1][0]

@@ -6,6 +6,8 @@ angles use NAOqi's zero positions and signs.
 
 from __future__ import annotations
 
+import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -97,21 +99,43 @@ class Inertia:
         return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
 
     def transformed(self, T: np.ndarray) -> Inertia:
-        """This body expressed in a frame F, given T = the pose of this body's frame in F."""
-        R = T[:3, :3]
-        return Inertia.from_matrix(self.mass, R @ np.array(self.com) + T[:3, 3], R @ self.matrix @ R.T)
+        """This body expressed in a frame F, given T = the pose of this body's frame in F.
+
+        Computed with exactly rounded sums (:func:`math.fsum`), so the result does not depend on
+        the BLAS build: an identity rotation keeps every number as it was."""
+        R = [[float(T[a][b]) for b in range(3)] for a in range(3)]
+        I = self.matrix.tolist()
+        com = [math.fsum([R[a][b] * self.com[b] for b in range(3)] + [float(T[a][3])]) for a in range(3)]
+        RI = [[math.fsum(R[a][k] * I[k][b] for k in range(3)) for b in range(3)] for a in range(3)]
+        RIRt = [[math.fsum(RI[a][k] * R[b][k] for k in range(3)) for b in range(3)] for a in range(3)]
+        return Inertia.from_matrix(self.mass, com, np.array(RIRt))
+
+    @classmethod
+    def lump(cls, bodies: Iterable[Inertia]) -> Inertia:
+        """The rigid union of bodies given in the same frame (parallel-axis theorem).
+
+        Every sum is exactly rounded (:func:`math.fsum`), so the result does not depend on the
+        order of ``bodies``, and mirror-image bodies cancel exactly (a symmetric CoM is 0, not
+        1e-18)."""
+        bodies = list(bodies)
+        m = math.fsum(b.mass for b in bodies)
+        if m == 0.0:
+            I0 = [[math.fsum(b.matrix[a][c] for b in bodies) for c in range(3)] for a in range(3)]
+            return Inertia.from_matrix(0.0, (0, 0, 0), np.array(I0))
+        c = [math.fsum(b.mass * b.com[k] for b in bodies) / m for k in range(3)]
+        terms: list[list[list[float]]] = [[[] for _ in range(3)] for _ in range(3)]
+        for b in bodies:
+            d = [b.com[k] - c[k] for k in range(3)]
+            dd = math.fsum(x * x for x in d)
+            Ib = b.matrix
+            for r in range(3):
+                for s_ in range(3):
+                    terms[r][s_] += [float(Ib[r][s_]), b.mass * ((dd if r == s_ else 0.0) - d[r] * d[s_])]
+        return Inertia.from_matrix(m, c, np.array([[math.fsum(terms[r][s_]) for s_ in range(3)] for r in range(3)]))
 
     def __add__(self, other: Inertia) -> Inertia:
-        """The rigid union of two bodies given in the same frame (parallel-axis theorem)."""
-        m = self.mass + other.mass
-        if m == 0.0:
-            return Inertia.from_matrix(0.0, (0, 0, 0), self.matrix + other.matrix)
-        c = (self.mass * np.array(self.com) + other.mass * np.array(other.com)) / m
-        I = np.zeros((3, 3))
-        for b in (self, other):
-            d = np.array(b.com) - c
-            I += b.matrix + b.mass * (d @ d * np.eye(3) - np.outer(d, d))
-        return Inertia.from_matrix(m, c, I)
+        """The rigid union of two bodies given in the same frame (see :meth:`lump`)."""
+        return Inertia.lump((self, other))
 
 
 @dataclass(frozen=True)

@@ -12,12 +12,12 @@ axis, so its angle keeps NAOqi's sign); the symbolic dynamics and the URDF write
 
 from __future__ import annotations
 
-import hashlib
 from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
 
+from .._canonical import digest
 from .._validate import choice
 from ..errors import ModelError
 from .parts import JOINT_NAMES, LEG_JOINTS, LEGS, REQUIRED_FRAMES, ROOTS, Frame, Inertia, Joint, Placement, leg_frames
@@ -142,8 +142,12 @@ class Robot:
 
     @cached_property
     def parameter_hash(self) -> str:
-        """SHA-256 of every number of the model (stable across runs)."""
-        return hashlib.sha256(repr((self.name, self.torso, self.joints, self.frames)).encode()).hexdigest()
+        """SHA-256 of the model's name and every number of its torso, joints and frames, each
+        rounded to 12 significant digits with residues below 1e-15 as 0 (:mod:`naoopt._canonical`),
+        so that the last bits of a lumped inertia (which depend on the numpy build and the order
+        of summation) do not change it, and a real change (one mass by 1e-9 relative) does. Not
+        the ``source`` text."""
+        return digest({"name": self.name, "torso": self.torso, "joints": self.joints, "frames": self.frames})
 
     def joint(self, name: str) -> Joint:
         """The joint called ``name``."""

@@ -47,11 +47,7 @@ COMMITTED = Path(__file__).resolve().parents[2] / "codegen" / "nlp"
 
 def generator_hash() -> str:
     """The hash of the code that generates the kernel, and of CasADi's version."""
-    root = Path(__file__).resolve().parents[1]
-    h = hashlib.sha256(ca.__version__.encode())
-    for name in GENERATOR_FILES:
-        h.update((root / name).read_bytes())
-    return h.hexdigest()[:24]
+    return codegen.generator_hash(GENERATOR_FILES)
 
 
 def kernel_functions(robot: Robot) -> list[ca.Function]:
@@ -95,19 +91,28 @@ def generate(robot: Robot, folder: object) -> Path:
     return out
 
 
-def fresh(folder: Path, robot: Robot) -> bool:
-    """Whether ``folder`` holds the kernel sources of ``robot`` from today's generator, unchanged."""
+def stale(folder: Path, robot: Robot) -> list[str]:
+    """Why ``folder`` does not hold the kernel sources of ``robot`` from today's generator,
+    unchanged (empty when it does)."""
     path = folder / "manifest.json"
     if not path.is_file():
-        return False
+        return [f"{path} is missing"]
     m = json.loads(path.read_text())
-    if m.get("parameters_sha256") != robot.parameter_hash or m.get("generator_sha256") != generator_hash():
-        return False
-    return all(
-        (folder / spec["source"]).is_file()
-        and hashlib.sha256((folder / spec["source"]).read_bytes()).hexdigest() == spec["sha256"]
-        for spec in m["functions"].values()
-    )
+    reasons = []
+    if m.get("parameters_sha256") != robot.parameter_hash:
+        reasons.append("the model's parameters changed (parameters_sha256)")
+    if m.get("generator_sha256") != generator_hash():
+        reasons.append("the kernel's code or CasADi's version changed (generator_sha256)")
+    for spec in m.get("functions", {}).values():
+        src = folder / spec["source"]
+        if not src.is_file() or hashlib.sha256(src.read_bytes()).hexdigest() != spec["sha256"]:
+            reasons.append(f"{spec['source']} is not the source the manifest names")
+    return reasons
+
+
+def fresh(folder: Path, robot: Robot) -> bool:
+    """Whether ``folder`` holds the kernel sources of ``robot`` from today's generator, unchanged."""
+    return not stale(folder, robot)
 
 
 def sources(robot: Robot) -> Path:

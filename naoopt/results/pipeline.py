@@ -9,7 +9,8 @@ and never touches the earlier result.
 
 from __future__ import annotations
 
-import json
+import os
+import shutil
 from dataclasses import asdict
 from pathlib import Path
 
@@ -22,6 +23,7 @@ from ..models import JOINT_NAMES, Robot
 from ..optimise import VERIFY_FACTOR, Result, Settings, optimise, verify
 from ..optimise.verify import dense_failures
 from . import report
+from .keys import problem_key
 from .previews import preview_blocks
 
 #: What ``naoopt optimise`` adds to ``summary.json``; ``naoopt analyse`` keeps it.
@@ -38,10 +40,11 @@ def cost(a: Analysis, settings: Settings) -> float:
     return float(np.sum(np.sqrt(power**2 + settings.energy_smoothing**2)) * dt)
 
 
-def _base_summary(problem: Problem, a: Analysis) -> dict[str, object]:
+def _base_summary(problem: Problem, a: Analysis, settings: Settings, target: Path) -> dict[str, object]:
     return {
         "problem": problem.name,
-        "problem_file": str(problem.path.resolve()),
+        "problem_file": os.path.relpath(problem.path.resolve(), target.resolve()),  # from the folder
+        "key": problem_key(problem, a.robot, settings),
         "model": a.robot.name,
         "samples": problem.samples,
         "gait": asdict(problem.gait),
@@ -82,18 +85,24 @@ def run_analyse(problem_path: object, out: object) -> tuple[Analysis, Path]:
 
     def fill(folder: Path) -> None:
         report.write_csv(folder / "baseline.csv", a)
-        summary = _base_summary(problem, a)
+        summary = _base_summary(problem, a, settings, target)
         summary["baseline"]["cost"] = cost(a, settings)
         for key, (g, block) in previews.items():
             report.write_csv(folder / f"{key}.csv", g.analysis)
             summary[key] = block
         if previous.is_file():  # carry an earlier optimisation over (its CSV and figures of record)
-            old = json.loads(previous.read_text())
-            summary.update({k: old[k] for k in OPTIMISED_KEYS if k in old})
-        report.write_json(folder / "summary.json", summary)
+            old = report.read_summary(target)
+            if old.get("key") == summary["key"]:
+                summary.update({k: old[k] for k in OPTIMISED_KEYS if k in old})
+                if "timing" in old:
+                    summary["timing"] = old["timing"]
+                if (target / "optimised.csv").is_file():
+                    shutil.copy2(target / "optimised.csv", folder / "optimised.csv")
+            report.carry_simulations(target, folder, summary)
+        report.write_summary(folder, summary)
         report.plot_all(folder, {"baseline": a, **{TITLES[k]: g.analysis for k, (g, _) in previews.items()}})
 
-    report.atomic_folder(target, fill, keep=("optimised.csv",))
+    report.atomic_folder(target, fill)
     return a, target
 
 
@@ -151,7 +160,11 @@ def optimise_problem(
     opt = analysis.analyse(
         problem, robot, check=False, weights=settings.weights, limits=settings.torque_limits, **result.motion()
     )  # type: ignore[arg-type]
-    summary = _base_summary(problem, base)
+    verification = verify(problem, settings, result, robot)
+    problems = violated(result) + dense_failures(verification, problem.gait.cycle_time)
+    ok = result.success and not problems
+    target = Path(str(out)) / (problem.name if ok else f"{problem.name}.failed")
+    summary = _base_summary(problem, base, settings, target)
     summary["baseline"]["cost"] = cost(base, settings)
     summary.update({k: block for k, (_, block) in previews.items()})
     summary["optimised"] = {**opt.summary(), "cost": cost(opt, settings)}
@@ -160,29 +173,27 @@ def optimise_problem(
         "status": result.status,
         "success": result.success,
         "iterations": result.iterations,
-        "wall_time": result.wall_time,
         "objective": result.objective,
         "start": settings.start,
         "start_objective": result.initial_objective,
-        "timings": result.timings(),
         "evaluator": result.stats.get("evaluator"),
         "rows": result.stats.get("rows"),
         "working_set": result.stats.get("rounds"),
         "torso_knots": list(result.spline.knots),
         "torso_parameters": list(result.params),
     }
-    summary["verification"] = verify(problem, settings, result, robot)
-    problems = violated(result) + dense_failures(summary["verification"], problem.gait.cycle_time)
+    summary["verification"] = verification
     summary["violations"] = problems
-    ok = result.success and not problems
-    target = Path(str(out)) / (problem.name if ok else f"{problem.name}.failed")
+    summary["timing"] = {"solver": {"wall_time": result.wall_time, "timings": result.timings()}}
 
     def fill(folder: Path) -> None:
         report.write_csv(folder / "baseline.csv", base)
         report.write_csv(folder / "optimised.csv", opt)
         for key, (g, _) in previews.items():
             report.write_csv(folder / f"{key}.csv", g.analysis)
-        report.write_json(folder / "summary.json", summary)
+        if target.is_dir():  # the simulations of the same plans stay (and only those)
+            report.carry_simulations(target, folder, summary)
+        report.write_summary(folder, summary)
         gaits = {"paper": base, **{TITLES[k]: g.analysis for k, (g, _) in previews.items()}, "optimised": opt}
         report.plot_all(folder, gaits)
         if not ok:
@@ -238,9 +249,10 @@ def table(summary: dict) -> str:
         return None if x is None or not y else x / y
 
     sv = summary["solver"]
+    wall = ((summary.get("timing") or {}).get("solver") or {}).get("wall_time")
     lines = [
         f"{summary['problem']} on {summary['model']}: {summary['samples']} samples, solver {sv['status']} "
-        f"in {sv['iterations']} iterations, {sv['wall_time']:.2f} s",
+        f"in {sv['iterations']} iterations" + ("" if wall is None else f", {wall:.2f} s"),
         f"{'':22s}" + "".join(f"{t:>{W}s}" for _, t, _ in gaits) + f"{'change':>9s}",
         row("cost (objective)", [get(g, "cost") for *_, g in gaits]),
         row("energy |tau.qd| (J)", [get(g, "energy") for *_, g in gaits]),

@@ -8,8 +8,10 @@ Plots take several gaits (label -> :class:`~naoopt.gait.Analysis`) and overlay t
 from __future__ import annotations
 
 import csv
+import hashlib
 import json
 import os
+import shutil
 import sys
 import threading
 import traceback
@@ -22,7 +24,27 @@ from .._files import atomic_folder
 from ..gait import Analysis
 from ..models import JOINT_NAMES
 
-__all__ = ["GROUPS", "atomic_folder", "columns", "plot_all", "write_csv", "write_json"]
+__all__ = [
+    "GROUPS",
+    "PNG_METADATA",
+    "TIMING_FILE",
+    "atomic_folder",
+    "carry_simulations",
+    "columns",
+    "file_sha256",
+    "plot_all",
+    "read_summary",
+    "write_csv",
+    "write_json",
+    "write_summary",
+]
+
+#: Where a run's wall times go (beside ``summary.json``; git-ignored: they differ at every run).
+TIMING_FILE = "timing.json"
+
+#: PNG text fields of every figure: none (no software version or date), so that a figure drawn
+#: again from the same numbers is the same file.
+PNG_METADATA = {"Software": None}
 
 #: The paper's figure grouping: (file stem, title, joints).
 GROUPS = (
@@ -76,6 +98,60 @@ def write_json(path: Path, data: object) -> None:
     path.write_text(json.dumps(data, indent=2) + "\n")
 
 
+def write_summary(folder: Path, summary: dict[str, Any]) -> None:
+    """``summary.json`` of ``summary`` without its ``timing`` block, which goes to
+    :data:`TIMING_FILE` beside it (so that the summary of the same numbers is the same file)."""
+    write_json(folder / "summary.json", {k: v for k, v in summary.items() if k != "timing"})
+    if summary.get("timing"):
+        write_json(folder / TIMING_FILE, summary["timing"])
+
+
+def read_summary(folder: Path) -> dict[str, Any]:
+    """``summary.json`` of a results folder, with :data:`TIMING_FILE`'s content (if any) as its
+    ``timing`` block. Raises ``OSError`` or ``json.JSONDecodeError`` as reading does."""
+    summary = json.loads((folder / "summary.json").read_text())
+    try:
+        summary["timing"] = json.loads((folder / TIMING_FILE).read_text())
+    except (OSError, json.JSONDecodeError):
+        pass
+    return summary
+
+
+def file_sha256(path: Path) -> str:
+    """SHA-256 (hex) of a file's bytes."""
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def carry_simulations(old: Path, new: Path, summary: dict[str, Any]) -> list[str]:
+    """Copy the simulations of an earlier results folder ``old`` into the new one ``new`` where
+    they still hold: ``sim_<gait>/`` whose ``simulation.json`` names the plan (``plan_sha256``)
+    that ``new/<gait>.csv`` is, byte for byte, and the problem key that ``summary`` has. Their
+    entries of ``old``'s ``summary.json -> simulation`` go into ``summary``. Returns the gaits kept.
+    """
+    kept: list[str] = []
+    try:
+        earlier = json.loads((old / "summary.json").read_text()).get("simulation") or {}
+    except (OSError, json.JSONDecodeError):
+        return kept
+    for folder in sorted(old.glob("sim_*")):
+        gait = folder.name[4:]
+        try:
+            record = json.loads((folder / "simulation.json").read_text())
+        except (OSError, json.JSONDecodeError):
+            continue
+        csv_file = new / f"{gait}.csv"
+        if (
+            gait in earlier
+            and csv_file.is_file()
+            and record.get("plan_sha256") == file_sha256(csv_file)
+            and record.get("key") == summary.get("key")
+        ):
+            shutil.copytree(folder, new / folder.name)
+            summary.setdefault("simulation", {})[gait] = earlier[gait]
+            kept.append(gait)
+    return kept
+
+
 def _shade(ax: object, a: Analysis) -> None:
     d = np.asarray(a.data["double"], dtype=bool)
     t, dt = a.t, a.t[1] - a.t[0]
@@ -125,7 +201,7 @@ def plot_all(folder: Path, gaits: dict[str, Analysis], processes: int | None = N
     def save(fig: Figure, name: str, **layout: float) -> None:
         if share is None or len(files) % 2 == share:
             fig.subplots_adjust(**layout)
-            fig.savefig(folder / name, dpi=90, pil_kwargs={"compress_level": 1})  # fast zlib: a larger file
+            fig.savefig(folder / name, dpi=90, metadata=PNG_METADATA, pil_kwargs={"compress_level": 1})  # fast zlib
         files.append(name)
 
     if child == 0:  # the helper: draw its share and leave at once (no cleanup of the parent's state)
@@ -234,7 +310,7 @@ def _figures(folder: Path, gaits: dict[str, Analysis], first: Analysis, plt: Any
             ax_f.plot(a.t, v["f"][:, 2], style, label=f"{sole} {label}")
             world = a.data[sole][:, :2] + v["cop"]
             ax_c.plot(world[:, 0], world[:, 1], ".", ms=2, label=f"CoP {sole} {label}")
-    for foot, pos in drawn:
+    for foot, pos in sorted(drawn):  # a fixed order: the same pixels at every run
         c = np.array(poly.corners(foot) + poly.corners(foot)[:1]) + np.array(pos[:2])
         ax_c.plot(c[:, 0], c[:, 1], color="0.6", lw=1)
     ax_f.set_xlabel("t (s); grey: double support")

@@ -19,6 +19,7 @@ from .._files import atomic_folder
 from ..errors import InputError
 from ..gait import Problem, load_problem
 from ..results.pipeline import GAITS
+from ..results.report import TIMING_FILE, file_sha256
 from .measure import measure
 from .plan import load_plan
 from .plots import plot_rollout
@@ -30,14 +31,18 @@ from .video import FORMATS, write_video
 
 #: Gait names accepted besides the summary keys: the paper's gait is the baseline.
 ALIASES = {"paper": "baseline"}
+#: The figures of :func:`~naoopt.simulate.measure.measure` that differ at every run (wall times):
+#: written to ``sim_<gait>/timing.json``, not to ``simulation.json`` or ``summary.json``.
+RUN_DEPENDENT = ("wall_time", "real_time_factor")
 
 
 def problem_file(folder: Path, summary: dict) -> Path:
-    """The problem file of a results folder: ``summary["problem_file"]``, or, when that is missing
-    or gone, ``problems/<problem>.toml`` beside the results' parent folder."""
+    """The problem file of a results folder: ``summary["problem_file"]`` (relative to the folder,
+    or absolute as older versions wrote it), or, when that is missing or gone,
+    ``problems/<problem>.toml`` beside the results' parent folder."""
     named = summary.get("problem_file")
-    if named and Path(named).is_file():
-        return Path(named)
+    if named and (folder / named).is_file():
+        return folder / named
     fallback = folder.resolve().parent.parent / "problems" / f"{summary.get('problem', folder.name)}.toml"
     if not fallback.is_file():
         raise InputError("folder", "a results folder whose problem file exists", f"{named or 'none'}, {fallback}")
@@ -132,9 +137,13 @@ def run_simulate(
         raise InputError("folder", f"a summary of the problem's model {robot.name}", summary.get("model"))
     sim = on_ground(build(robot, settings, problem.support_polygon), problem.ground)
     figures, rollouts = {}, {}
+    timings = {}
     for key in keys:
         r = rollout(sim, load_plan(path / f"{key}.csv"), settings)
         fig = measure(r)
+        timing = {k: fig.pop(k) for k in RUN_DEPENDENT}  # kept out of the tracked files
+        fig["plan_sha256"] = file_sha256(path / f"{key}.csv")
+        fig["key"] = summary.get("key")
         fig["settings"] = settings_record(r)
         fig["model_check"] = dict(sim.check)
         title = (
@@ -144,20 +153,33 @@ def run_simulate(
         target = targets.get(key)
 
         def fill(tmp: Path, r: Rollout = r, fig: dict = fig, title: str = title, target: Path | None = target,
-                 own: Path = path / f"sim_{key}") -> None:  # fmt: skip
+                 own: Path = path / f"sim_{key}", timing: dict = timing) -> None:  # fmt: skip
             files = plot_rollout(r, tmp, title) if plots else []
             if target is not None and target.parent == own:
                 files.append(write_video(r, tmp / target.name).name)
             elif target is not None:
                 part = target.with_name(f".{target.stem}.tmp{target.suffix}")
                 os.replace(write_video(r, part), target)
-                fig["video"] = str(target)
+                fig["video"] = os.path.relpath(target.resolve(), own.resolve())  # from sim_<gait>/
             fig["files"] = files
             (tmp / "simulation.json").write_text(json.dumps(fig, indent=2) + "\n")
+            (tmp / TIMING_FILE).write_text(json.dumps(timing, indent=2) + "\n")
 
         atomic_folder(path / f"sim_{key}", fill)
-        figures[key], rollouts[key] = fig, r
-    return update_summary(path / "summary.json", figures), rollouts
+        figures[key], rollouts[key], timings[key] = fig, r, timing
+    summary = update_summary(path / "summary.json", figures)
+    for key, timing in timings.items():  # for the table printed now, not for the file
+        summary["simulation"][key] = {**summary["simulation"][key], **timing}
+    return summary, rollouts
 
 
-__all__ = ["ALIASES", "available", "prepare", "problem_file", "run_simulate", "settings_record", "video_targets"]
+__all__ = [
+    "ALIASES",
+    "RUN_DEPENDENT",
+    "available",
+    "prepare",
+    "problem_file",
+    "run_simulate",
+    "settings_record",
+    "video_targets",
+]

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..models import JOINT_NAMES
+from ..results.report import PNG_METADATA
 from .measure import G, stance_frame_cop
 from .run import Rollout
 
@@ -45,7 +46,7 @@ def plot_rollout(r: Rollout, folder: Path, title: str) -> list[str]:
     def save(fig: object, name: str) -> None:
         fig.suptitle(title, fontsize=10)  # type: ignore[attr-defined]
         fig.tight_layout()  # type: ignore[attr-defined]
-        fig.savefig(folder / name, dpi=80)  # type: ignore[attr-defined]
+        fig.savefig(folder / name, dpi=80, metadata=PNG_METADATA)  # type: ignore[attr-defined]
         plt.close(fig)  # type: ignore[arg-type]
         files.append(name)
 

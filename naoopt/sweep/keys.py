@@ -2,33 +2,23 @@
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 import re
 import tomllib
-from dataclasses import asdict
 
 from ..gait import Problem
 from ..models import Robot
 from ..optimise import Settings
+from ..results.keys import problem_key
 
 
 def point_key(problem: Problem, robot: Robot, settings: Settings) -> str:
-    """The hash of everything the point's result depends on: the model's parameters, the sample
-    count, the knee margin, the gait, the support polygon and the checked ``[optimise]`` settings
-    (defaults filled in, so writing a default out changes nothing). Not the name or the path."""
-    whole = {
-        "model": robot.name,
-        "model_parameters": robot.parameter_hash,
-        "samples": problem.samples,
-        "knee_margin": problem.knee_margin,
-        "gait": asdict(problem.gait),
-        "support_polygon": asdict(problem.support_polygon),
-        "settings": asdict(settings),
-    }
-    text = json.dumps(whole, sort_keys=True, default=repr)  # floats by repr: exact; inf as Infinity
-    return hashlib.sha256(text.encode()).hexdigest()[:20]
+    """The hash of everything the point's result depends on (:func:`naoopt.results.keys.problem_key`
+    without the ``[simulate]`` table: the model's identity, the sample count, the knee margin, the
+    gait, the support polygon, contact, ground and preview options and the checked ``[optimise]``
+    settings, every float canonical), shortened to 20 hexadecimal digits. Not the name or the path."""
+    return problem_key(problem, robot, settings, simulate=False)[:20]
 
 
 def _short(value: object) -> str:

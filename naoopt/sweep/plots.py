@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..results.report import PNG_METADATA
 from .spec import Sweep
 from .table import SOLVED, param_value
 
@@ -75,7 +76,7 @@ def plot_sweep(sweep: Sweep, rows: list[dict[str, object]], folder: Path) -> lis
         fig.suptitle(f"sweep {sweep.name}: {sum(solved)} of {len(rows)} points solved")
         fig.tight_layout()
         name = f"sweep_{short[key]}.png"
-        fig.savefig(folder / name, dpi=90)
+        fig.savefig(folder / name, dpi=90, metadata=PNG_METADATA)
         plt.close(fig)
         files.append(name)
     for a, b in combinations(sweep.axes, 2):
@@ -147,6 +148,6 @@ def _heat_maps(
     fig.suptitle(f"sweep {sweep.name}: {int(sum(solved))} of {len(rows)} points solved")
     fig.tight_layout()
     name = f"sweep_{a.rsplit('.', 1)[-1]}__{b.rsplit('.', 1)[-1]}.png"
-    fig.savefig(folder / name, dpi=90)
+    fig.savefig(folder / name, dpi=90, metadata=PNG_METADATA)
     plt.close(fig)
     return name

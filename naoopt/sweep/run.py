@@ -23,7 +23,7 @@ from .._files import atomic_folder
 from . import plots
 from .cluster import Connection, connect
 from .spec import Point, Sweep, load_sweep
-from .table import FAILED, PENDING, POINT_FILE, SOLVED, csv_text, row, status, write_text
+from .table import FAILED, PENDING, POINT_FILE, SOLVED, TIMING_FILE, csv_text, row, status, timing_csv_text, write_text
 from .tasks import build_library, solve_point
 
 
@@ -59,18 +59,25 @@ def write_point(folder: Path, point: Point, result: dict, compiled: bool) -> Pat
         "params": point.params,
         "status": SOLVED if ok else FAILED,
         "failure": result.get("failure"),
-        "worker": result.get("worker"),
-        "point_time": result.get("point_time"),
         "compiled": compiled,
         "problem_file": f"{point.name}.toml",
     }
 
+    files = dict(result["files"])
+    if "summary.json" in files:  # its problem file is the one written beside it
+        summary = json.loads(files["summary.json"])
+        summary["problem_file"] = f"{point.name}.toml"
+        files["summary.json"] = (json.dumps(summary, indent=2) + "\n").encode()
+    timing = json.loads(files.pop(TIMING_FILE, b"{}"))
+    timing.update({"worker": result.get("worker"), "point_time": result.get("point_time")})
+
     def fill(tmp: Path) -> None:
-        for rel, data in result["files"].items():
+        for rel, data in files.items():
             (tmp / rel).parent.mkdir(parents=True, exist_ok=True)
             (tmp / rel).write_bytes(data)
         (tmp / f"{point.name}.toml").write_text(point.toml)
         (tmp / POINT_FILE).write_text(json.dumps(info, indent=2) + "\n")
+        (tmp / TIMING_FILE).write_text(json.dumps(timing, indent=2) + "\n")
 
     target = atomic_folder(folder / str(result["folder"]), fill)
     if ok:  # an earlier failure of the point is superseded
@@ -146,7 +153,12 @@ def run_sweep(
 def _prepare(sweep: Sweep, folder: Path, rows: list[dict[str, object]]) -> None:
     folder.mkdir(parents=True, exist_ok=True)
     write_text(folder / "sweep.json", json.dumps(sweep.describe(folder), indent=2) + "\n")
+    _write_tables(sweep, folder, rows)
+
+
+def _write_tables(sweep: Sweep, folder: Path, rows: list[dict[str, object]]) -> None:
     write_text(folder / "sweep.csv", csv_text(sweep, rows))
+    write_text(folder / "timing.csv", timing_csv_text(rows))
 
 
 def _compiled_keys(points: list[Point]) -> dict[str, str]:
@@ -203,7 +215,7 @@ def _run(
                 result = {"ok": False, "folder": f"{p.name}.failed", "files": {"FAILED": msg.encode()}, "failure": msg}
             write_point(folder, p, result, use_compiled)
             rows[index[p.name]] = row(p, folder, efforts[p.problem.model])  # type: ignore[arg-type]
-            write_text(folder / "sweep.csv", csv_text(sweep, rows))
+            _write_tables(sweep, folder, rows)
             finished += 1
             failed += not result["ok"]
             run.ran.append(p.name)

@@ -2,8 +2,8 @@
 
 Point ``p`` of a sweep is written to ``<sweep folder>/p/`` (solved) or ``p.failed/`` (not), as
 ``naoopt optimise`` writes it, plus ``p.toml`` (its whole problem) and ``point.json`` (its key,
-values, status, failure report, worker and time). A folder counts for the point only if its key is
-the point's: a changed base problem reruns the point.
+values, status and failure report; its worker and time in ``timing.json``). A folder counts for
+the point only if its key is the point's: a changed base problem reruns the point.
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ import json
 import os
 import tempfile
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -37,18 +38,20 @@ FIGURES = (
     "hip_height_max",
     "stance_knee_min",
     "iterations",
-    "solve_time",
-    "point_time",
     "solver_status",
     "failure",
     "key",
     "folder",
 )
+#: The wall times of a row (s): in ``timing.csv`` (git-ignored), not in ``sweep.csv``, which holds
+#: only what the same numbers give again.
+TIMES = ("solve_time", "point_time")
+TIMING_FILE = "timing.json"
 
 
-def read_point(folder: Path) -> dict[str, object] | None:
-    """The ``point.json`` of a point's folder, or None."""
-    path = folder / POINT_FILE
+def read_point(folder: Path, name: str = POINT_FILE) -> dict[str, Any] | None:
+    """The ``point.json`` (or the JSON file ``name``) of a point's folder, or None."""
+    path = folder / name
     try:
         return json.loads(path.read_text())
     except (OSError, json.JSONDecodeError):
@@ -79,14 +82,16 @@ def peak_torque_ratio(gait: dict[str, object], effort: np.ndarray) -> tuple[floa
 def row(point: Point, sweep_folder: Path, effort: np.ndarray) -> dict[str, object]:
     """A point's row: its values, status and figures (from its folder's ``summary.json``)."""
     st, folder = status(sweep_folder, point)
-    r: dict[str, object] = {"point": point.name, **dict.fromkeys(FIGURES, "")}
+    r: dict[str, object] = {"point": point.name, **dict.fromkeys(FIGURES + TIMES, "")}
     r["status"], r["key"] = st, point.key
     if folder is None:
         return r
     info = read_point(folder) or {}
     r["folder"] = folder.name
     r["failure"] = info.get("failure") or ""
-    r["point_time"] = info.get("point_time", "")
+    timing = read_point(folder, TIMING_FILE) or {}
+    r["point_time"] = timing.get("point_time", "")
+    r["solve_time"] = ((timing.get("solver") or {}).get("wall_time")) or ""
     try:
         s = json.loads((folder / "summary.json").read_text())
     except (OSError, json.JSONDecodeError):
@@ -108,7 +113,6 @@ def row(point: Point, sweep_folder: Path, effort: np.ndarray) -> dict[str, objec
             "hip_height_max": (opt.get("hip_height") or {}).get("max"),
             "stance_knee_min": (opt.get("stance_knee") or {}).get("min"),
             "iterations": sv.get("iterations"),
-            "solve_time": sv.get("wall_time"),
             "solver_status": sv.get("status"),
         }
     )
@@ -133,6 +137,16 @@ def csv_text(sweep: Sweep, rows: list[dict[str, object]]) -> str:
     for point, r in zip(sweep.points, rows):
         values = [param_value(point, k) for k in sweep.axes]
         w.writerow([_cell(x) for x in (point.name, *values, r["status"], *(r[k] for k in FIGURES))])
+    return buf.getvalue()
+
+
+def timing_csv_text(rows: list[dict[str, object]]) -> str:
+    """``timing.csv``: a row a point, columns ``point`` and :data:`TIMES` (s; empty if not run)."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["point", *TIMES])
+    for r in rows:
+        w.writerow([_cell(r.get(k, "")) for k in ("point", *TIMES)])
     return buf.getvalue()
 
 
