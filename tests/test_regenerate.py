@@ -12,6 +12,7 @@ import pytest
 
 from naoopt import regenerate
 from naoopt.cli import main
+from naoopt.simulate.pipeline import run_simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 #: Image files in git at most, and their size (bytes): the figures the README and docs show.
@@ -130,3 +131,16 @@ def test_optimise_twice_writes_the_same_files(tmp_path, capsys):
     assert b"Software" not in (a / "feet.png").read_bytes()
     ignored = subprocess.run(["git", "check-ignore", "-q", "results/paper_walk/timing.json"], cwd=ROOT)
     assert ignored.returncode == 0, "timing.json must be git-ignored under results/"
+    # simulated (in the comparison's order, not the alphabet's), then optimised again: the
+    # simulations of the same plans stay, and every file but the wall times is the same
+    run_simulate(a, ["baseline", "preview", "optimised"], {"cycles": 1}, plots=False)
+    before = {n: (a / n).read_bytes() for n in _files(a)}
+    assert main(["optimise", str(ROOT / "problems" / "paper_walk.toml"), "--quiet", "--out", str(tmp_path / "a")]) == 0
+    after = {n: (a / n).read_bytes() for n in _files(a)}
+    assert sorted(after) == sorted(before)
+    assert [str(n) for n in after if after[n] != before[n] and n.name != "timing.json"] == []
+    assert list(json.loads((a / "summary.json").read_text())["simulation"]) == ["baseline", "preview", "optimised"]
+
+
+def _files(folder: Path) -> list[Path]:
+    return sorted(p.relative_to(folder) for p in folder.rglob("*") if p.is_file())

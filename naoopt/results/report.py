@@ -133,16 +133,15 @@ def carry_simulations(old: Path, new: Path, summary: dict[str, Any]) -> list[str
         earlier = json.loads((old / "summary.json").read_text()).get("simulation") or {}
     except (OSError, json.JSONDecodeError):
         return kept
-    for folder in sorted(old.glob("sim_*")):
-        gait = folder.name[4:]
+    for gait in earlier:  # in the earlier summary's order: the same file when nothing changed
+        folder = old / f"sim_{gait}"
         try:
             record = json.loads((folder / "simulation.json").read_text())
         except (OSError, json.JSONDecodeError):
             continue
         csv_file = new / f"{gait}.csv"
         if (
-            gait in earlier
-            and csv_file.is_file()
+            csv_file.is_file()
             and record.get("plan_sha256") == file_sha256(csv_file)
             and record.get("key") == summary.get("key")
         ):
