@@ -68,7 +68,7 @@ def _codegen(args: argparse.Namespace) -> int:
 
     robot = models.load(args.model)
     if args.nlp:
-        from .optimise import library
+        from .optimise.kernel import sources as library
 
         out = Path(args.out) if args.out else library.COMMITTED / robot.name
         t0 = time.perf_counter()

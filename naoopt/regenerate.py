@@ -2,7 +2,7 @@
 
 :func:`check` says what is stale without running anything: a codegen folder whose manifest is not
 what the code generates for its model today (:func:`naoopt.codegen.stale`,
-:func:`naoopt.optimise.library.stale`), a results folder whose stored key differs from the key of
+:func:`naoopt.optimise.kernel.sources.stale`), a results folder whose stored key differs from the key of
 its problem file (:func:`naoopt.results.keys.problem_key`), a simulation of another plan, a sweep
 point without a result of its key, a gait library built from other points. :func:`regenerate`
 runs, in this order, the code generation, ``naoopt optimise`` and ``naoopt simulate`` on every
@@ -21,7 +21,8 @@ from pathlib import Path
 from . import codegen, models
 from .errors import InputError
 from .gait import load_problem
-from .optimise import Settings, library
+from .optimise import Settings
+from .optimise.kernel import sources as library
 from .results import report
 from .results.keys import problem_key
 

@@ -13,7 +13,7 @@ import pinocchio as pin
 import pytest
 
 from naoopt import UnreachableError, dynamics, kinematics
-from naoopt.gait import analysis
+from naoopt.gait import analysis, motion
 from naoopt.gait import support as polygons
 from naoopt.gait.problem import SupportPolygon, load_problem
 from naoopt.models import JOINT_NAMES
@@ -97,7 +97,7 @@ def test_exact_derivatives_against_finite_differences(paper):
     breakpoint. Their error is truncation h^2 q'''/6 (measured up to 4e-8 for qd, 4e-7 for qdd)
     plus rounding ~eps |q| / h ~ 1e-10; Richardson's combination (4 D(h) - D(2h)) / 3 removes the
     h^2 term, leaving O(h^4) and rounding: within 1e-8 of the exact value."""
-    f = analysis.motion_function(paper.robot, paper.gait)
+    f = motion.motion_function(paper.robot, paper.gait)
     h = 1e-5
     idx = np.flatnonzero(far_from_breakpoints(paper.t, 2e-3))
     assert len(idx) == N - 6  # 0, 0.1, 0.25, 0.5, 0.6, 0.75 are samples

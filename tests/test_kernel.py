@@ -18,8 +18,9 @@ import pytest
 
 from naoopt import models
 from naoopt.gait import analysis, load_problem
-from naoopt.optimise import Builder, kernel, library
-from naoopt.optimise.samples import Y
+from naoopt.optimise import Builder, kernel
+from naoopt.optimise.kernel import sources as library
+from naoopt.optimise.problem.samples import Y
 
 
 @pytest.fixture(scope="module", params=["paper_walk_v5", "uphill_v5", "free_feet_v5"])

@@ -131,8 +131,28 @@ def test_the_circles_of_the_flat_layout_are_gone():
     """The two circles the flat layout had (robot <-> urdf, optimise <-> optimise_compiled)."""
     g = _graph()
     assert "naoopt.models.urdf" not in g["naoopt.models.robot"]
-    assert "naoopt.optimise.nlp" not in g["naoopt.optimise.compiled"]
-    assert "naoopt.optimise.solve" not in g["naoopt.optimise.compiled"]
+    assert "naoopt.optimise.problem.builder" not in g["naoopt.optimise.problem.functions"]
+    assert "naoopt.optimise.solvers.rounds" not in g["naoopt.optimise.problem.functions"]
+
+
+#: The subpackages of the optimisation stage, lowest first: each imports from itself and those
+#: below it only (the kernel knows no problem, the problem no solver, the result no solver).
+OPTIMISE_LAYERS = ("kernel", "problem", "result", "solvers")
+
+
+def test_the_optimiser_is_in_parts_that_import_down():
+    modules = [m for m in _graph() if m.startswith("naoopt.optimise.")]
+    flat = [m for m in modules if m.count(".") == 2 and m.split(".")[2] not in OPTIMISE_LAYERS]
+    assert not flat, f"modules of naoopt.optimise outside its subpackages {OPTIMISE_LAYERS}: {flat}"
+    upward = []
+    for mod in modules:
+        for dep in _graph()[mod]:
+            if dep.startswith("naoopt.optimise.") and mod.count(".") >= 2 and dep.count(".") >= 2:
+                a, b = OPTIMISE_LAYERS.index(mod.split(".")[2]), OPTIMISE_LAYERS.index(dep.split(".")[2])
+                if b > a:
+                    upward.append(f"{mod} -> {dep}")
+    assert not upward, f"imports running back up the optimiser's parts: {upward}"
+    assert {m.split(".")[2] for m in modules} == set(OPTIMISE_LAYERS)
 
 
 DOCUMENTED = {
@@ -186,6 +206,6 @@ def test_stages_are_attributes_of_the_package():
         "      naoopt.gait.GaitParameters().step_time)\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
-    assert out == ["paper", "naoopt.optimise.solve", "0.5"]
+    assert out == ["paper", "naoopt.optimise.solvers.rounds", "0.5"]
     with pytest.raises(AttributeError, match="no attribute 'nothing'"):
         naoopt.nothing  # noqa: B018

@@ -14,7 +14,7 @@ import scipy.sparse as sps
 
 from naoopt.gait import load_problem
 from naoopt.optimise import Builder
-from naoopt.optimise.layout import _pattern, subset
+from naoopt.optimise.problem.layout import _pattern, subset
 
 
 @pytest.mark.parametrize("name", ["paper_walk_v5", "uphill_v5", "free_feet_v5"])

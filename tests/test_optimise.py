@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from naoopt import InputError, cli, models
-from naoopt.gait import GaitParameters, analysis, splines
+from naoopt.gait import GaitParameters, analysis, motion, splines
 from naoopt.gait.problem import Problem, load_problem
 from naoopt.optimise import Builder, Result, Settings, TorsoSpline, optimise
 from naoopt.results import pipeline
@@ -183,7 +183,7 @@ def test_torso_continuous_across_support_change_and_cycle(solved, problem):
 
 
 def _q(robot: models.Robot, gait: GaitParameters, solved: Result):
-    f = analysis.motion_function(robot, gait, hips=solved.spline.hips, n_params=solved.spline.n_params)
+    f = motion.motion_function(robot, gait, hips=solved.spline.hips, n_params=solved.spline.n_params)
 
     def q(t: float) -> np.ndarray:
         o = f(t=t, p=solved.params)
@@ -379,7 +379,7 @@ def test_the_two_evaluators_reach_one_optimum_with_one_compiled_library(folder, 
     to 1e-5), and no compilation for the second problem (one library per model)."""
     import subprocess
 
-    from naoopt.optimise import library
+    from naoopt.optimise.kernel import sources as library
 
     first = load_problem(known.write_problem(folder, "ev_a", known.problem_variant("paper_walk", 50, {"tol": 1e-9})))
     text = known.problem_variant("paper_walk", 50, {"tol": 1e-9}, weights={"LHipRoll": 2.0, "RKneePitch": 0.5})
@@ -404,7 +404,7 @@ def test_the_two_evaluators_reach_one_optimum_with_one_compiled_library(folder, 
 def test_the_working_set_reaches_the_full_problems_optimum(problem, paper_robot, monkeypatch):
     """With a coarse first grid (every third sample) the working set needs more than one round,
     and still ends at the optimum of the NLP holding every row."""
-    from naoopt.optimise import working_set
+    from naoopt.optimise.solvers import working_set
 
     full = optimise(problem, quiet=True, robot=paper_robot, working_set=False)
     assert full.success and full.stats["rounds"][0]["rows"] == full.stats["rows"]

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sps
 
-from naoopt.optimise import qp
+from naoopt.optimise.solvers import qp
 
 NG, NB = 18, 7  # global variables, wrench blocks
 N = NG + 6 * NB

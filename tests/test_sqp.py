@@ -11,7 +11,8 @@ import pytest
 
 from naoopt import InputError
 from naoopt.gait import load_problem
-from naoopt.optimise import Builder, sqp
+from naoopt.optimise import Builder
+from naoopt.optimise.solvers import sqp
 
 
 @pytest.fixture(scope="module")

@@ -174,7 +174,7 @@ def bench_optimise(
     from ..gait import load_problem
     from ..models import load
     from ..optimise import Builder, Planner, optimise
-    from ..optimise.ipopt import solver
+    from ..optimise.solvers.ipopt import solver
 
     base = load_problem(problem_path)
     robot = load(base.model)
@@ -226,7 +226,7 @@ def bench_optimise(
             f"  {label}: {st['return_status']}, {st['iter_count']:3d} it, solve {time.perf_counter() - t0:6.3f} s, "
             f"objective {float(sol['f']):.7f}"
         )
-    from ..optimise import sqp
+    from ..optimise.solvers import sqp
 
     lbg, ubg, _ = b.bounds()
     t0 = time.perf_counter()
@@ -269,8 +269,8 @@ def _sqp(b: object, robot: Robot, x0: np.ndarray) -> str:
     method takes no custom derivative functions), every row."""
     import casadi as ca
 
-    from ..optimise import library
-    from ..optimise.layout import graph
+    from ..optimise.kernel import sources as library
+    from ..optimise.problem.layout import graph
 
     lay = b.layout  # type: ignore[attr-defined]
     x, P = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", lay.n_p)

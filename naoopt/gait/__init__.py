@@ -2,7 +2,8 @@
 polygons, and a gait put through the model (joint motion, torques, ZMP).
 
 Modules, in the order data flows: :mod:`~naoopt.gait.splines` -> :mod:`~naoopt.gait.trajectories`
--> :mod:`~naoopt.gait.support` -> :mod:`~naoopt.gait.problem` -> :mod:`~naoopt.gait.analysis`;
+-> :mod:`~naoopt.gait.support` -> :mod:`~naoopt.gait.problem` -> :mod:`~naoopt.gait.motion` (the
+symbolic map from a gait to joint motion) -> :mod:`~naoopt.gait.analysis`;
 the preview-control baseline: :mod:`~naoopt.gait.preview` (the cart-table controller) ->
 :mod:`~naoopt.gait.hips` (a torso through samples, the hip placement) ->
 :mod:`~naoopt.gait.preview_gait` (the gait and its two-stage correction).
@@ -11,8 +12,9 @@ the preview-control baseline: :mod:`~naoopt.gait.preview` (the cart-table contro
 from __future__ import annotations
 
 from . import analysis, hips, preview, preview_gait, problem, splines, support, trajectories
-from .analysis import SUPPORTS, Analysis, analyse, check_reachable, motion_function
+from .analysis import Analysis, analyse, check_reachable
 from .hips import PeriodicHips, place_hips
+from .motion import SUPPORTS, motion_function
 from .preview import PreviewController, PreviewRun, cart_table
 from .preview_gait import PreviewGait, preview_gaits, zmp_reference
 from .problem import PreviewOptions, Problem, ProblemFileError, load_problem, problem_from_data

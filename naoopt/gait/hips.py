@@ -14,7 +14,7 @@ import numpy as np
 from .. import dynamics
 from ..errors import UnreachableError
 from ..models import Robot
-from .analysis import mapped, motion_function
+from .motion import mapped, motion_function
 from .trajectories import GaitParameters, local_quadratic
 
 

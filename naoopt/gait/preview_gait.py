@@ -25,8 +25,9 @@ import numpy as np
 
 from .. import models
 from ..models import Robot
-from .analysis import Analysis, analyse, mapped, sample_motion
+from .analysis import Analysis, analyse, sample_motion
 from .hips import PeriodicHips, com_function, place_hips
+from .motion import mapped
 from .preview import PreviewController, PreviewRun, cubic_between
 from .problem import PreviewOptions, Problem
 from .trajectories import GaitParameters

@@ -1,31 +1,19 @@
-"""The optimisation stage: the minimum-torque torso under ZMP limits, its compiled derivatives,
-and the dense verification of a solution.
+"""The optimisation stage: the minimum-torque torso under ZMP limits, its compiled kernel, its
+solvers and the dense verification of a solution.
 
-Modules, in the order data flows: :mod:`~naoopt.optimise.settings` (the ``[optimise]`` table) ->
-:mod:`~naoopt.optimise.torso` and :mod:`~naoopt.optimise.swing` (the Hermite torso and swing) ->
-:mod:`~naoopt.optimise.kernel` (the per-sample function of a model, shared by every problem) and
-:mod:`~naoopt.optimise.library` (it as compiled C, one library per model) ->
-:mod:`~naoopt.optimise.samples` (its outputs and the constraint rows on them) ->
-:mod:`~naoopt.optimise.nlp` (a problem's numbers) -> :mod:`~naoopt.optimise.layout` (the NLP's
-structure and parameters) and :mod:`~naoopt.optimise.compiled` (its chain-rule derivatives) ->
-:mod:`~naoopt.optimise.working_set` (which rows a solve holds) -> :mod:`~naoopt.optimise.qp` (the
-SQP's QP) -> :mod:`~naoopt.optimise.sqp` (the Gauss-Newton SQP) and :mod:`~naoopt.optimise.ipopt`
-(IPOPT on the same NLP) -> :mod:`~naoopt.optimise.solve` (the working set's rounds, by either) and
-:mod:`~naoopt.optimise.planner` (warm re-planning) -> :mod:`~naoopt.optimise.result`,
-whose re-check is :mod:`~naoopt.optimise.verify`.
+Subpackages, in the order data flows: :mod:`~naoopt.optimise.kernel` (the per-sample function of
+a model, as compiled C) -> :mod:`~naoopt.optimise.problem` (settings, splines, constraint rows,
+the Builder, the layout and the NLP's functions) -> :mod:`~naoopt.optimise.result` (a solve's
+outcome and its re-check) -> :mod:`~naoopt.optimise.solvers` (working set, QP, SQP, IPOPT, rounds,
+planner). The long story is in the documentation's optimisation page.
 """
 
 from __future__ import annotations
 
 from ..gait import SUPPORTS, local_quadratic
-from .nlp import Builder
-from .planner import Planner
-from .result import Result
-from .settings import OPTIONS, Settings
-from .solve import EVALUATORS, optimise
-from .swing import SwingSpline
-from .torso import TorsoSpline, torso_spline
-from .verify import VERIFY_FACTOR, dense_failures, verify
+from .problem import OPTIONS, Builder, Settings, SwingSpline, TorsoSpline, torso_spline
+from .result import VERIFY_FACTOR, Result, dense_failures, verify
+from .solvers import EVALUATORS, Planner, optimise
 
 __all__ = [
     "OPTIONS",

@@ -20,8 +20,7 @@ from .. import models
 from ..errors import InputError
 from ..gait import Analysis, PreviewGait, Problem, ProblemFileError, analysis, load_problem, trajectories
 from ..models import JOINT_NAMES, Robot
-from ..optimise import VERIFY_FACTOR, Result, Settings, optimise, verify
-from ..optimise.verify import dense_failures
+from ..optimise import VERIFY_FACTOR, Result, Settings, dense_failures, optimise, verify
 from . import report
 from .keys import problem_key
 from .previews import preview_blocks

@@ -49,7 +49,7 @@ def _pythonpath() -> None:
 
 
 def _check_workers(client: object, where: str) -> list[str]:
-    from ..optimise import compiled
+    from ..optimise.problem import functions as compiled
     from .tasks import worker_info
 
     try:

@@ -31,16 +31,16 @@ def worker_info() -> dict[str, str]:
     """Where naoopt is imported from on a worker, and the hash of its code (compared with the client's)."""
     import naoopt
 
-    from ..optimise import compiled
+    from ..optimise.problem import functions as compiled
 
     return {"file": str(Path(naoopt.__file__).parent), "code": compiled.code_hash()}
 
 
 def build_library(problem: Problem) -> tuple[str, bytes]:
-    """The compiled kernel of a problem's model (one per model: :mod:`naoopt.optimise.library`),
+    """The compiled kernel of a problem's model (one per model: :mod:`naoopt.optimise.kernel.sources`),
     built or taken from the cache: (file name, bytes)."""
     from .. import models
-    from ..optimise import library
+    from ..optimise.kernel import sources as library
 
     path = library.compile_folder(library.sources(models.load(problem.model)))
     return path.name, path.read_bytes()

@@ -26,23 +26,23 @@ from pathlib import Path
 
 import casadi as ca
 
-from .. import codegen
-from .._files import atomic_folder
-from ..errors import CompilerError, InputError
-from ..models import Robot
-from . import kernel
+from ... import codegen
+from ..._files import atomic_folder
+from ...errors import CompilerError, InputError
+from ...models import Robot
+from . import symbolic as kernel
 
 FLAGS = ("-O1",)
 #: The package files the kernel's code is generated from (a change makes committed sources stale).
 GENERATOR_FILES = (
-    "optimise/kernel.py",
+    "optimise/kernel/symbolic.py",
     "dynamics/rnea.py",
     "dynamics/contact.py",
     "kinematics/inverse.py",
     "_spatial.py",
 )
 #: Where the built-in models' generated kernels are committed.
-COMMITTED = Path(__file__).resolve().parents[2] / "codegen" / "nlp"
+COMMITTED = Path(__file__).resolve().parents[3] / "codegen" / "nlp"
 
 
 def generator_hash() -> str:

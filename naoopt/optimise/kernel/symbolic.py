@@ -14,7 +14,7 @@ What a problem changes enters as numbers ``a`` (:data:`A_LAYOUT`): gravity in th
 slope), the upright torso's axes in the ground frame, the cost weights and the cost's kind. Gait,
 step length and time, feet, torso knots, limits and support polygons are all outside the kernel
 (in ``l``'s affine map and in the constraint rows), so one compiled library per model serves every
-problem (:mod:`~naoopt.optimise.library`).
+problem (:mod:`~naoopt.optimise.kernel.sources`).
 
 Outputs ``y``: :data:`Y_LAYOUT`. The Jacobian is taken with respect to
 the entries of ``l`` that can be variables (:data:`DIRS`: the torso's 9, the swing sole's x and z
@@ -29,11 +29,11 @@ from functools import cache
 import casadi as ca
 import numpy as np
 
-from ..dynamics import contact_jacobian
-from ..dynamics.rnea import rnea
-from ..errors import InputError
-from ..kinematics import inverse, inverse_coupled
-from ..models import Robot
+from ...dynamics import contact_jacobian
+from ...dynamics.rnea import rnea
+from ...errors import InputError
+from ...kinematics import inverse, inverse_coupled
+from ...models import Robot
 
 #: The per-sample outputs y: (name, size), in order.
 Y_LAYOUT = (
@@ -78,7 +78,7 @@ def _pose(p: ca.SX, R: ca.SX) -> ca.SX:
 
 
 def _outputs(robot: Robot, step: int, loc: ca.SX, a: ca.SX) -> ca.SX:
-    """y (:data:`~naoopt.optimise.samples.Y_LAYOUT`) as SX of the local state and the numbers."""
+    """y (:data:`~naoopt.optimise.problem.samples.Y_LAYOUT`) as SX of the local state and the numbers."""
     t = ca.SX.sym("t")
     hips = loc[0:3] + loc[3:6] * t + 0.5 * loc[6:9] * t**2
     swing = loc[9:12] + loc[12:15] * t + 0.5 * loc[15:18] * t**2

@@ -6,17 +6,17 @@ step length, y negated), and the last knot of a step is the first knot mirrored,
 periodic by construction: the state at the end of a step is the mirrored state at its start,
 advanced by one step, and the torso's velocity has no kink at the support change. The feet keep
 the problem file's trajectories, or (``feet = "free"``) the swing sole's path is a variable too
-(:mod:`~naoopt.optimise.swing`).
+(:mod:`~naoopt.optimise.problem.swing`).
 
 Through the symbolic IK and the recursive dynamics, at every sample of the cycle: cost = the
 integral of the weighted squared joint torques (or of |tau . qd|, smoothed), subject to the ZMP
 inside the active support polygon with a margin, joint position, speed and torque limits, the
 IK's reach, a knee-bend margin, a positive vertical ground reaction, the hip height range and the
-free swing foot's clearance (:mod:`~naoopt.optimise.samples`). The Builder computes the numbers
+free swing foot's clearance (:mod:`~naoopt.optimise.problem.samples`). The Builder computes the numbers
 of a problem: the affine map from the variables to every sample's local state
 (:meth:`Builder.kernel_basis`), the kernel's constants, the constraint rows and their bounds; the
-NLP itself is the model's kernel mapped over the samples (:mod:`~naoopt.optimise.layout`), solved
-by :mod:`~naoopt.optimise.solve`.
+NLP itself is the model's kernel mapped over the samples (:mod:`~naoopt.optimise.problem.layout`), solved
+by :mod:`~naoopt.optimise.solvers.rounds`.
 """
 
 from __future__ import annotations
@@ -27,11 +27,12 @@ import casadi as ca
 import numpy as np
 import scipy.sparse as sps
 
-from .. import models
-from ..gait import EPS, Problem, analyse, double_support, halfplanes, support_polygon
-from ..models import Robot
-from . import kernel, library
-from .kernel import N_L
+from ... import models
+from ...gait import EPS, Problem, analyse, double_support, halfplanes, support_polygon
+from ...models import Robot
+from ..kernel import sources as library
+from ..kernel import symbolic as kernel
+from ..kernel.symbolic import N_L
 from .layout import Layout, data, graph, layout
 from .samples import Rows, path_rows, rows
 from .settings import Settings
@@ -183,7 +184,7 @@ class Builder:
 
     @cached_property
     def layout(self) -> Layout:
-        """The structure of the NLP with all its rows (:class:`~naoopt.optimise.layout.Layout`)."""
+        """The structure of the NLP with all its rows (:class:`~naoopt.optimise.problem.layout.Layout`)."""
         return layout(self)
 
     def layout_for(self, keep: np.ndarray | None) -> Layout:
@@ -202,7 +203,7 @@ class Builder:
 
     @cached_property
     def path_rows(self) -> tuple[sps.csr_matrix, np.ndarray, np.ndarray, np.ndarray, list[tuple[str, float]]]:
-        """The linear path constraints on a fine grid (:func:`~naoopt.optimise.samples.path_rows`)."""
+        """The linear path constraints on a fine grid (:func:`~naoopt.optimise.problem.samples.path_rows`)."""
         return path_rows(self)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray, list[tuple[str, float]]]:
@@ -218,7 +219,7 @@ class Builder:
 
     def build(self) -> tuple[dict[str, ca.MX], np.ndarray, np.ndarray, list[tuple[str, float]]]:
         """(nlp, lbg, ubg, labels): the NLP of CasADi expressions with this problem's numbers as
-        constants and the kernel evaluated by CasADi (:func:`~naoopt.optimise.layout.graph`)."""
+        constants and the kernel evaluated by CasADi (:func:`~naoopt.optimise.problem.layout.graph`)."""
         x = ca.MX.sym("x", self.n_params)
         k = library.symbolic(self.robot)
         f, g = graph(self.layout, (k["nlp_y0"], k["nlp_y1"]), x, ca.DM(self.data()))

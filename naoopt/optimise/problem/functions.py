@@ -1,9 +1,9 @@
 """The NLP's derivatives from the compiled kernel (the default ``compiled`` evaluator).
 
 At every sample the rows and the cost depend on the variables only through the local state
-``l = B_i x + c_i`` (:mod:`~naoopt.optimise.layout`), so IPOPT's gradient and constraint Jacobian
+``l = B_i x + c_i`` (:mod:`~naoopt.optimise.problem.layout`), so IPOPT's gradient and constraint Jacobian
 are assembled exactly from the kernel's per-sample Jacobian dy/dl (:mod:`~naoopt.optimise.kernel`,
-compiled C: :mod:`~naoopt.optimise.library`) by the chain rule,
+compiled C: :mod:`~naoopt.optimise.kernel.sources`) by the chain rule,
 
     grad f = dt sum_i B_i^T dy_i[cost]/dl,   J_g = S blockdiag(dy_i/dl) B,
 
@@ -21,14 +21,14 @@ from pathlib import Path
 
 import casadi as ca
 
-from .kernel import N_D
+from ..kernel.symbolic import N_D
 from .layout import Layout, directions, local_states
 
 
 def code_hash() -> str:
     """The hash of the package's Python code (sweep workers are checked against the client's)."""
     h = hashlib.sha256()
-    for path in sorted(Path(__file__).parents[1].rglob("*.py")):
+    for path in sorted(Path(__file__).parents[2].rglob("*.py")):  # naoopt/
         h.update(path.read_bytes())
     return h.hexdigest()
 
@@ -69,7 +69,7 @@ def _assemble(lay: Layout, fns: dict[str, ca.Function], x: ca.MX, P: ca.MX) -> t
 
 def derivatives(lay: Layout, fns: dict[str, ca.Function], n_g: int) -> dict[str, ca.Function]:
     """IPOPT's ``grad_f``, ``jac_g`` and ``hess_lag`` for layout ``lay`` from the kernel's compiled
-    functions ``fns`` (:func:`naoopt.optimise.library.functions`), for ``n_g`` constraint rows."""
+    functions ``fns`` (:func:`naoopt.optimise.kernel.sources.functions`), for ``n_g`` constraint rows."""
     x, P = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", lay.n_p)
     lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", n_g)
     f, grad, g, jac, hess = _assemble(lay, fns, x, P)
@@ -84,7 +84,7 @@ def derivatives(lay: Layout, fns: dict[str, ca.Function], n_g: int) -> dict[str,
 
 def step_function(lay: Layout, fns: dict[str, ca.Function]) -> tuple[ca.Function, ca.Sparsity, ca.Sparsity]:
     """(x, p) -> (f, grad f, g, nonzeros of J_g, nonzeros of the upper Gauss-Newton Hessian) in one
-    call (the SQP's iteration, :mod:`~naoopt.optimise.sqp`), with the patterns of J_g and of H."""
+    call (the SQP's iteration, :mod:`~naoopt.optimise.solvers.sqp`), with the patterns of J_g and of H."""
     x, P = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", lay.n_p)
     f, grad, g, jac, hess = _assemble(lay, fns, x, P)
     fn = ca.Function("sqp_step", [x, P], [f, grad, g, jac.nz[:], hess.nz[:]], ["x", "p"], ["f", "grad", "g", "J", "H"])

@@ -1,6 +1,6 @@
 """The NLP's structure and its numbers: what one solver serves, and what a problem fills in.
 
-The NLP of :mod:`~naoopt.optimise.nlp`'s Builder is, at every sample i of step s,
+The NLP of :mod:`~naoopt.optimise.problem.builder`'s Builder is, at every sample i of step s,
 
     l_i = B_i x + c_i,   y_i = kernel_s(l_i, a),   g_i = S_i y_i - o_i,   f = dt sum_i y_i[cost],
 
@@ -25,8 +25,8 @@ import casadi as ca
 import numpy as np
 import scipy.sparse as sps
 
-from ..errors import InputError
-from .kernel import DIRS, N_A, N_L
+from ...errors import InputError
+from ..kernel.symbolic import DIRS, N_A, N_L
 from .samples import N_Y, Y
 
 T = TypeVar("T")
@@ -64,7 +64,7 @@ class Layout:
     rows: tuple[ca.Sparsity, ca.Sparsity]
     path: ca.Sparsity
     #: The rows of the whole problem this NLP holds (indices into step 0's, step 1's and the
-    #: path's rows in turn: :meth:`~naoopt.optimise.nlp.Builder.bounds`; the working set).
+    #: path's rows in turn: :meth:`~naoopt.optimise.problem.builder.Builder.bounds`; the working set).
     keep: tuple[int, ...]
 
     @property
@@ -145,7 +145,7 @@ def blocks(builder: object, keep: np.ndarray | None) -> tuple[np.ndarray, np.nda
 
 
 def layout(builder: object, keep: np.ndarray | None = None) -> Layout:
-    """The layout of ``builder``'s NLP (:class:`~naoopt.optimise.nlp.Builder`) holding the rows
+    """The layout of ``builder``'s NLP (:class:`~naoopt.optimise.problem.builder.Builder`) holding the rows
     ``keep`` (indices into all its rows; default all)."""
     b = builder
     k0, k1, k2 = blocks(b, keep)

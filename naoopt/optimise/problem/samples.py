@@ -5,7 +5,7 @@ At every sample the NLP depends on its variables only through the local state ``
 acceleration, the other sole's wrench), affine in the variables (``l = B_i p + c_i``). The
 kernel returns y (:data:`Y_LAYOUT`); every constraint row is a linear map of y,
 ``g_i = S_i y_i - c_i`` (the support polygons are numbers, because the feet are fixed in double
-support). The NLP (:mod:`~naoopt.optimise.layout`) is assembled from these pieces.
+support). The NLP (:mod:`~naoopt.optimise.problem.layout`) is assembled from these pieces.
 """
 
 from __future__ import annotations
@@ -15,9 +15,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sps
 
-from ..gait import double_support
-from ..models import JOINT_NAMES
-from .kernel import N_Y, Y_LAYOUT, Y  # noqa: F401  (the outputs y, defined with the kernel)
+from ...gait import double_support
+from ...models import JOINT_NAMES
+from ..kernel.symbolic import N_Y, Y_LAYOUT, Y  # noqa: F401  (the outputs y, defined with the kernel)
 
 
 def _selection(name: str) -> np.ndarray:

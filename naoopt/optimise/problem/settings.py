@@ -6,8 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InputError
-from ..models import JOINT_NAMES, Robot
+from ...errors import InputError
+from ...models import JOINT_NAMES, Robot
 
 OPTIONS = {
     "cost": "torque",

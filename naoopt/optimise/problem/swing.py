@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..gait import EPS, GaitParameters
+from ...gait import EPS, GaitParameters
 from .torso import hermite
 
 

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..gait import GaitParameters, Problem
+from ...gait import GaitParameters, Problem
 from .settings import Settings
 
 

@@ -6,12 +6,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..gait import Problem
-from ..models import Robot
-from .settings import Settings
-from .swing import SwingSpline
-from .torso import TorsoSpline
-from .verify import VERIFY_FACTOR, verify
+from ...gait import Problem
+from ...models import Robot
+from ..problem.settings import Settings
+from ..problem.swing import SwingSpline
+from ..problem.torso import TorsoSpline
+from .verification import VERIFY_FACTOR, verify
 
 
 @dataclass

@@ -6,9 +6,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..gait import Problem, analyse
-from ..models import JOINT_NAMES, Robot
-from .settings import Settings
+from ...gait import Problem, analyse
+from ...models import JOINT_NAMES, Robot
+from ..problem.settings import Settings
 
 if TYPE_CHECKING:
     from .result import Result

@@ -1,10 +1,10 @@
-"""IPOPT on a layout's NLP (:mod:`~naoopt.optimise.layout`), built once per layout, model,
+"""IPOPT on a layout's NLP (:mod:`~naoopt.optimise.problem.layout`), built once per layout, model,
 evaluator and options and kept for the process, and the check of every row; the filter that
 keeps IPOPT's iteration lines only (the default log of ``naoopt optimise``).
 
 Evaluators: ``"compiled"`` evaluates the per-sample kernel as compiled C, one library per model
-(:mod:`~naoopt.optimise.library`), with the chain-rule derivatives and the Gauss-Newton Hessian of
-:mod:`~naoopt.optimise.compiled`; ``"casadi"`` evaluates the same NLP with CasADi's virtual machine
+(:mod:`~naoopt.optimise.kernel.sources`), with the chain-rule derivatives and the Gauss-Newton Hessian of
+:mod:`~naoopt.optimise.problem.functions`; ``"casadi"`` evaluates the same NLP with CasADi's virtual machine
 and its exact AD Hessian (the reference: both reach the same optimum).
 """
 
@@ -18,11 +18,11 @@ from typing import TextIO
 
 import casadi as ca
 
-from ..models import Robot
-from . import library
-from .compiled import derivatives
-from .layout import Built, Layout, graph
-from .settings import Settings
+from ...models import Robot
+from ..kernel import sources as library
+from ..problem.functions import derivatives
+from ..problem.layout import Built, Layout, graph
+from ..problem.settings import Settings
 
 _SOLVERS = Built()  # one per layout, model, evaluator and options
 

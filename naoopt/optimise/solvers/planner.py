@@ -4,8 +4,8 @@ A :class:`Planner` is built once for a problem (its first, cold solve included).
 changes the step length, the step time (the lift-off ``t2`` and apex ``t3`` in proportion, so
 that the samples keep their phases) or fixes the torso's start state, and solves again from the
 last solution: its point (the torso's forward knots scaled with the step length, its slopes with
-the step time), its multipliers and its working set of rows (:mod:`~naoopt.optimise.working_set`),
-with the Gauss-Newton SQP (:mod:`~naoopt.optimise.sqp`: an active-set method keeps the last
+the step time), its multipliers and its working set of rows (:mod:`~naoopt.optimise.solvers.working_set`),
+with the Gauss-Newton SQP (:mod:`~naoopt.optimise.solvers.sqp`: an active-set method keeps the last
 active set; IPOPT, an interior-point method, walked 20-50 iterations from the same start), IPOPT
 taking over where it does not converge. The NLP's structure does not change, so the layout and
 the compiled functions of the first solve are reused and only their numbers are new.
@@ -25,14 +25,14 @@ from dataclasses import replace
 
 import numpy as np
 
-from .. import models
-from ..errors import InputError
-from ..gait import Problem
-from ..models import Robot
-from .nlp import Builder
-from .result import Result
-from .settings import Settings
-from .solve import evaluator_of, solve
+from ... import models
+from ...errors import InputError
+from ...gait import Problem
+from ...models import Robot
+from ..problem.builder import Builder
+from ..problem.settings import Settings
+from ..result.result import Result
+from .rounds import evaluator_of, solve
 
 
 class Planner:
@@ -120,6 +120,6 @@ class Planner:
         return r
 
     def verify(self) -> dict[str, object]:
-        """The dense re-check of the last plan (:func:`~naoopt.optimise.verify`), as ``naoopt
+        """The dense re-check of the last plan (:func:`~naoopt.optimise.result.verification`), as ``naoopt
         optimise`` makes it (about a second: it is not part of a re-plan's time)."""
         return self.result.verify(self.problem, self.robot, self.settings)

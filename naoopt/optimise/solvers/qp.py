@@ -1,4 +1,4 @@
-"""The SQP's QP (:mod:`~naoopt.optimise.sqp`):
+"""The SQP's QP (:mod:`~naoopt.optimise.solvers.sqp`):
 
     min_d  1/2 d^T H d + grad^T d   s.t.  bl <= [I; A] d <= bu,
 

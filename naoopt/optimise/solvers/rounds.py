@@ -1,9 +1,9 @@
 """Solving the NLP, from the Hermite fit of the paper's torso splines or (``[optimise] start =
 "preview"``) of the preview-control gait's hips: a working set of rows
-(:mod:`~naoopt.optimise.working_set`) grown round by round, each round solved by the Gauss-Newton
-SQP (:mod:`~naoopt.optimise.sqp`, the default) or IPOPT (:mod:`~naoopt.optimise.ipopt`, where the
+(:mod:`~naoopt.optimise.solvers.working_set`) grown round by round, each round solved by the Gauss-Newton
+SQP (:mod:`~naoopt.optimise.solvers.sqp`, the default) or IPOPT (:mod:`~naoopt.optimise.solvers.ipopt`, where the
 SQP does not converge, with ``method="ipopt"`` and with the ``casadi`` evaluator). A round's
-solver is built once per layout (:class:`~naoopt.optimise.layout.Layout`) and kept for the
+solver is built once per layout (:class:`~naoopt.optimise.problem.layout.Layout`) and kept for the
 process: a problem with the same layout (other step length, step time, weights, limits, ground)
 reuses it, with its numbers as the NLP's parameters.
 """
@@ -14,15 +14,15 @@ import time
 
 import numpy as np
 
-from ..errors import InputError
-from ..gait import PreviewGait, Problem, preview_gaits
-from ..models import Robot
+from ...errors import InputError
+from ...gait import PreviewGait, Problem, preview_gaits
+from ...models import Robot
+from ..problem.builder import Builder
+from ..problem.layout import Layout, subset
+from ..problem.settings import Settings
+from ..result.result import Result
 from . import sqp, working_set
 from .ipopt import WARM, all_rows, ipopt_log, solver
-from .layout import Layout, subset
-from .nlp import Builder
-from .result import Result
-from .settings import Settings
 
 EVALUATORS = ("compiled", "casadi")
 #: The first round's method: the Gauss-Newton SQP, or IPOPT.
@@ -82,9 +82,9 @@ def optimise(
         evaluator: ``"compiled"`` (default) or ``"casadi"`` (see the module docstring).
         verbose: IPOPT's whole log (banner, problem sizes, statistics); by default only its
             iteration lines.
-        working_set: Solve with a working set of rows (:mod:`~naoopt.optimise.working_set`);
+        working_set: Solve with a working set of rows (:mod:`~naoopt.optimise.solvers.working_set`);
             False: every row in one NLP (the same optimum, more work per iteration).
-        method: ``"sqp"`` (default: the Gauss-Newton SQP, :mod:`~naoopt.optimise.sqp`, IPOPT taking
+        method: ``"sqp"`` (default: the Gauss-Newton SQP, :mod:`~naoopt.optimise.solvers.sqp`, IPOPT taking
             over where it does not converge) or ``"ipopt"`` for the first round; the ``casadi``
             evaluator runs IPOPT.
     """
@@ -112,7 +112,7 @@ def _layout(
     """The layout of ``b`` holding ``keep`` (None: all rows) and its numbers: the one in ``known``
     (a caller's, from an earlier problem of the same structure) when the numbers fit it. ``whole``:
     the layout of every row and its numbers, which a working set's numbers are gathered from
-    (:func:`~naoopt.optimise.layout.subset`)."""
+    (:func:`~naoopt.optimise.problem.layout.subset`)."""
     name = "all" if keep is None else np.asarray(keep).tobytes()
     lay = known.get(name)
     if lay is not None:
@@ -143,12 +143,12 @@ def solve(
     layouts: dict[object, Layout] | None = None,
 ) -> Result:
     """Solve ``b``'s NLP from ``x0`` with a working set of rows (``keep``: indices into
-    :meth:`Builder.bounds`' rows; default :func:`~naoopt.optimise.working_set.initial`), grown
-    until every row holds (see :mod:`~naoopt.optimise.working_set`).
+    :meth:`Builder.bounds`' rows; default :func:`~naoopt.optimise.solvers.working_set.initial`), grown
+    until every row holds (see :mod:`~naoopt.optimise.solvers.working_set`).
 
     The first round runs IPOPT (``first="ipopt"``; ``warm``: ``lam_g`` of all rows and ``lam_x``
     of an earlier solution to warm-start it) or the Gauss-Newton SQP (``first="sqp"``, from a point
-    next to the answer: :mod:`~naoopt.optimise.sqp`); the later rounds, which start from the last
+    next to the answer: :mod:`~naoopt.optimise.solvers.sqp`); the later rounds, which start from the last
     round's answer, run the SQP. Where the SQP does not converge, IPOPT takes over from its start.
     (The ``casadi`` evaluator runs IPOPT only.) ``lbx``, ``ubx``: bounds on the variables (a
     fixed start state). ``layouts``: the caller's layouts of earlier solves, reused where the

@@ -5,14 +5,14 @@ IPOPT is an interior-point method: from a point next to the optimum, after a cen
 of the step length, it still walks the barrier path (20-50 iterations measured). An SQP with an
 active-set QP takes the solution's active set with it. Each iteration here evaluates the NLP's
 gradient, constraint rows and Jacobian and the Gauss-Newton Hessian in one compiled call
-(:mod:`~naoopt.optimise.compiled`), and solves
+(:mod:`~naoopt.optimise.problem.functions`), and solves
 
     min_d  1/2 d^T H d + grad^T d   s.t.  lbg - g <= J d <= ubg - g,  lbx - x <= d <= ubx - x,
 
 holding only the rows within reach of the step (their slack below ``REACH`` times the change the
 last step made to them, or active): the others are checked on the linearisation after the QP and
 join it when it breaks them, with every row that step moves near its bound. The QP
-(:mod:`~naoopt.optimise.qp`) is solved over a block Cholesky of H, first on the last active set,
+(:mod:`~naoopt.optimise.solvers.qp`) is solved over a block Cholesky of H, first on the last active set,
 else by DAQP (a dual active-set QP solver) warm-started with the last multipliers. Full steps,
 with a backtracking on the l1 merit function when it does not decrease. The Gauss-Newton Hessian
 gives linear convergence (a rate of about 0.15 per iteration measured on paper_walk_v5; the exact
@@ -35,11 +35,12 @@ import numpy as np
 import scipy.sparse as sps
 from threadpoolctl import ThreadpoolController
 
-from ..errors import InputError
-from ..models import Robot
-from . import library, qp
-from .compiled import step_function
-from .layout import Built, Layout
+from ...errors import InputError
+from ...models import Robot
+from ..kernel import sources as library
+from ..problem.functions import step_function
+from ..problem.layout import Built, Layout
+from . import qp
 from .qp import BIG
 
 Args = ParamSpec("Args")
@@ -106,7 +107,7 @@ class _Step:
 
     def blocks_from(self, n_global: int) -> int:
         """``n_global`` if the Hessian's pattern couples no two of the 6-wide blocks after it (the
-        factor's premise, :class:`~naoopt.optimise.qp.BlockFactor`), else the whole size (no blocks)."""
+        factor's premise, :class:`~naoopt.optimise.solvers.qp.BlockFactor`), else the whole size (no blocks)."""
         rows, colind, (n, _) = self.H_index
         cols = np.repeat(np.arange(n), np.diff(colind))
         local = (rows >= n_global) & (cols >= n_global)
@@ -125,7 +126,7 @@ def prepare(lay: Layout, robot: Robot) -> None:
     """Build the compiled step of layout ``lay`` (kept for the process: :data:`_STEPS`) ahead of a
     :func:`solve`."""
     if not isinstance(lay, Layout):
-        raise InputError("lay", "a naoopt.optimise.layout.Layout", type(lay).__name__)
+        raise InputError("lay", "a naoopt.optimise.problem.layout.Layout", type(lay).__name__)
     _step(lay, robot)
 
 

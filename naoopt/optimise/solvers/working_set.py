@@ -9,7 +9,7 @@ every row on a coarse grid of the samples (``SPACING`` apart) and the rows the s
 slower: the start is far from the optimum, and the rows that bind are few.) After a solve every
 row is evaluated; the violated ones and their neighbours (same kind, within ``SPREAD`` of their
 time) join the set and the solve goes on from the last point with the Gauss-Newton SQP
-(:mod:`~naoopt.optimise.sqp`), until no dropped row is violated.
+(:mod:`~naoopt.optimise.solvers.sqp`), until no dropped row is violated.
 
 The answer is the full problem's: a point that solves the reduced NLP and satisfies every dropped
 row is a KKT point of the full NLP with zero multipliers on the dropped rows.

@@ -1,0 +1,17 @@
+"""The problem: a problem file's ``[optimise]`` settings, the torso and swing splines, the
+samples' constraint rows, the Builder (a problem's numbers), the NLP's layout and its functions.
+
+Data flows :mod:`~.settings` -> :mod:`~.torso`, :mod:`~.swing` -> :mod:`~.samples` ->
+:mod:`~.builder` -> :mod:`~.layout` -> :mod:`~.functions` (the NLP's values and derivatives on a
+layout, from the kernel's).
+"""
+
+from __future__ import annotations
+
+from .builder import Builder
+from .layout import Layout
+from .settings import OPTIONS, Settings
+from .swing import SwingSpline
+from .torso import TorsoSpline, torso_spline
+
+__all__ = ["OPTIONS", "Builder", "Layout", "Settings", "SwingSpline", "TorsoSpline", "torso_spline"]
