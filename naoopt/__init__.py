@@ -18,7 +18,7 @@ __version__ = "0.1.0"
 #: The pipeline's stages, in the order data flows (each imports only from those before it),
 #: and the tools beside them; attributes of ``naoopt``, imported on first use.
 STAGES = ("models", "kinematics", "dynamics", "codegen", "gait", "optimise", "results", "simulate", "sweep", "export")
-TOOLS = ("bench", "cli")
+TOOLS = ("bench", "commands", "cli")
 
 
 def __getattr__(name: str) -> ModuleType:

@@ -1,35 +1,30 @@
 """C code generation of the kinematics and dynamics, compilation, caching and loading.
 
-``generate(robot, out, support)`` writes one C source and header (CasADi's code generator, its
-standard calling convention: ``<f>(arg, res, iw, w, mem)``, ``<f>_work``, ``<f>_n_in``,
-``<f>_sparsity_in`` ...), a ``manifest.json``, a ``Makefile`` that builds a static and a shared
-library and an example program with nothing beyond libm, and ``example.c``. Every C symbol is
-prefixed ``naoopt_<model>_`` so two models link into one program.
-
-Thread safety: the generated functions keep no global state besides constant data; each thread
-must own its work arrays, ``iw`` of ``sz_iw`` ints and ``w`` of ``sz_w`` doubles as returned by
-``<f>_work(&sz_arg, &sz_res, &sz_iw, &sz_w)`` (and ``arg``/``res`` pointer arrays of ``sz_arg``,
-``sz_res``), and may then call any function concurrently with other threads.
+:func:`generate` writes a model's functions as one plain C library (CasADi's calling convention,
+every symbol prefixed ``naoopt_<model>_``) with its manifest; :func:`load` compiles and loads it.
+The files, the calling convention and thread safety: the Code generation page of the documentation.
 """
 
 from __future__ import annotations
 
+import ast
 import hashlib
+import io
 import json
 import math
 import os
 import re
-import shutil
-import subprocess
+import tokenize
 from pathlib import Path
 
 import casadi as ca
 
-from . import dynamics, kinematics
+from . import dynamics, kinematics, toolchain
 from ._files import atomic_folder
 from .errors import CompilerError, InputError, ModelError
 from .models import Robot
 
+#: The compiler flags of the generated library unless others are given.
 DEFAULT_FLAGS = ("-O2",)
 #: The package files the library's code is generated from (a change makes committed sources stale).
 GENERATOR_FILES = (
@@ -47,6 +42,7 @@ GENERATOR_FILES = (
 #: Relative tolerance on the numbers of two generated sources that are otherwise the same text.
 SOURCE_RTOL = 1e-12
 _NUMBER = re.compile(r"(?<![A-Za-z_0-9.])[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?")
+#: The units of the functions' inputs and outputs by name, as ``manifest.json`` gives them.
 UNITS = {
     "q": "rad",
     "qd": "rad/s",
@@ -69,7 +65,29 @@ UNITS = {
 
 
 def functions(robot: Robot, support: str = "r_sole") -> tuple[dict[str, ca.Function], dict[str, str]]:
-    """The functions of the generated library by package name, and those left out with why."""
+    """The functions of the generated library by package name, and those left out with why.
+
+    Args:
+        robot: The model (:class:`naoopt.models.Robot`), with masses and NAO's leg structure.
+        support: The sole on the ground, ``"r_sole"`` or ``"l_sole"``: the frame the dynamics,
+            the Jacobian, the ZMP and the CoM are expressed in (the kinematics are in the torso
+            frame whatever the support).
+
+    Returns:
+        ``(functions, omitted)``. ``functions`` maps ``fk_l_ankle``, ``fk_r_ankle``, ``fk_l_sole``,
+            ``fk_r_sole``, ``ik_left``, ``ik_left_coupled``, ``ik_right``, ``ik_right_coupled``,
+            ``inverse_dynamics``, ``mass_matrix``, ``bias``, ``gravity``, ``jacobian``, ``zmp``,
+            ``com``, ``forward_dynamics`` and ``inverse_dynamics_derivatives`` to their symbolic
+            ``casadi.Function`` (inputs and outputs named as in :data:`UNITS`; joint vectors of 12
+            in ``joint_names`` order). ``omitted`` maps a function left out to why:
+            ``forward_dynamics`` where the mass matrix is singular in this support (the paper's
+            model, whose swing ankle moves no inertia); empty otherwise.
+
+    Raises:
+        ModelError: ``robot`` is not a model, has no masses, or its legs are not NAO's (the
+            closed-form IK).
+        UnknownNameError: ``support`` is not ``"r_sole"`` or ``"l_sole"``.
+    """
     support_fns = {
         "inverse_dynamics": dynamics.inverse(robot, support),
         "mass_matrix": dynamics.mass_matrix(robot, support),
@@ -113,9 +131,32 @@ def generate(
 ) -> Path:
     """Write the C library of ``robot`` into the folder ``out`` (replaced atomically).
 
+    The folder is built beside ``out`` and swapped into place, so a failure leaves an earlier
+    one as it was. ``manifest.json`` names the files, each function's C symbol, inputs and
+    outputs (name, shape, units) and instruction count, the functions left out and why
+    (:func:`functions`), the joint names, the model's parameters and their hash
+    (``parameters_sha256``), the hashes of the source and of the generator
+    (:func:`generator_hash`), CasADi's version and the flags. The C base name is
+    ``naoopt_<model>``, every character of the model's name other than a letter or a digit made
+    ``_``.
+
+    Args:
+        robot: The model (:class:`naoopt.models.Robot`).
+        out: The folder to write (a path); its parent must exist.
+        support: The sole on the ground for the dynamics, ``"r_sole"`` or ``"l_sole"``.
+        compile_library: Also compile the shared library ``lib<base>.so`` into the folder (needs a
+            C compiler); False writes the sources only, as for the committed ``codegen/<model>/``.
+        flags: The compiler flags of the shared library, recorded in the manifest.
+
     Returns:
         The output folder. It holds ``naoopt_<model>.c/.h``, ``manifest.json``, ``Makefile``,
-        ``example.c`` and, with ``compile_library``, the shared library the manifest names.
+            ``example.c`` and, with ``compile_library``, the shared library the manifest names.
+
+    Raises:
+        InputError: ``support`` is not a sole, or the parent of ``out`` is not a folder.
+        ModelError: The model lacks what the functions need (see :func:`functions`).
+        CompilerError: With ``compile_library``: no C compiler, or the compilation failed
+            (``out`` is then left as it was).
     """
     if support not in ("r_sole", "l_sole"):
         raise InputError("support", "'r_sole' or 'l_sole'", repr(support))
@@ -167,20 +208,67 @@ def generate(
     return out
 
 
+def code_text(path: Path) -> str:
+    """The code of a Python file without its docstrings, comments and layout: its tokens, one
+    space apart (so that editing a docstring or a comment does not make generated sources stale).
+
+    Args:
+        path: A Python source file.
+
+    Returns:
+        The text of its code tokens.
+    """
+    text = path.read_text()
+    docs: set[tuple[int, int]] = set()
+    for node in ast.walk(ast.parse(text)):
+        body = getattr(node, "body", None)
+        if isinstance(body, list) and body and isinstance(body[0], ast.Expr):
+            value = body[0].value
+            if isinstance(value, ast.Constant) and isinstance(value.value, str):
+                docs.add((value.lineno, value.col_offset))
+    skip = {tokenize.COMMENT, tokenize.NL, tokenize.NEWLINE, tokenize.INDENT, tokenize.DEDENT, tokenize.ENCODING}
+    kept = [
+        tok.string
+        for tok in tokenize.generate_tokens(io.StringIO(text).readline)
+        if tok.type not in skip and not (tok.type == tokenize.STRING and tok.start in docs)
+    ]
+    return " ".join(kept)
+
+
 def generator_hash(files: tuple[str, ...]) -> str:
-    """The hash of CasADi's version and of the package files ``files`` (paths below ``naoopt/``):
-    what a generated source depends on besides the model."""
+    """The hash of what a generated source depends on besides the model.
+
+    Args:
+        files: Package files (paths below ``naoopt/``) the source is generated from.
+
+    Returns:
+        24 hexadecimal digits of the SHA-256 of CasADi's version and the files' code
+            (:func:`code_text`: docstrings and comments left out).
+    """
     root = Path(__file__).resolve().parent
     h = hashlib.sha256(ca.__version__.encode())
     for name in files:
-        h.update((root / name).read_bytes())
+        h.update(code_text(root / name).encode())
     return h.hexdigest()[:24]
 
 
 def stale(folder: object, robot: Robot) -> list[str]:
-    """Why the generated folder ``folder`` is not what :func:`generate` writes for ``robot`` today
-    (empty when it is fresh), from its manifest alone: the model's identity, the generator's code
-    and CasADi's version, and the source's hash. Fast: nothing is generated."""
+    """Why a generated folder is not what :func:`generate` writes for ``robot`` today.
+
+    Read from the folder's manifest alone (fast: nothing is generated): the model's name and
+    identity (``parameters_sha256``), the generator's code and CasADi's version
+    (``generator_sha256``, :func:`generator_hash`) and the source's hash (``source_sha256``). The
+    support and the flags are not compared.
+
+    Args:
+        folder: A folder written by :func:`generate` (a path).
+        robot: The model it should be the library of (:class:`naoopt.models.Robot`).
+
+    Returns:
+        One sentence per reason (a missing ``manifest.json``, another model, changed parameters, a
+            changed generator, a source missing or not the one the manifest names); empty when the
+            folder is fresh.
+    """
     path = Path(os.fspath(folder)) / "manifest.json"  # type: ignore[arg-type]
     if not path.is_file():
         return [f"{path} is missing"]
@@ -199,9 +287,20 @@ def stale(folder: object, robot: Robot) -> list[str]:
 
 
 def same_source(a: str, b: str, rtol: float = SOURCE_RTOL) -> bool:
-    """Whether two generated texts are the same but for the last digits of their numbers (each
-    pair of numbers within ``rtol`` of each other, relative): the constants of a source computed
-    on another machine (another numpy, another libm) differ in the last bits."""
+    """Whether two generated texts are the same but for the last digits of their numbers.
+
+    The constants of a source computed on another machine (another numpy, another libm) differ in
+    the last bits; everything else must be the same text.
+
+    Args:
+        a: One generated text (e.g. a C source).
+        b: The other.
+        rtol: The relative tolerance between each pair of numbers (default :data:`SOURCE_RTOL`).
+
+    Returns:
+        True where the texts are equal, or equal once every number is masked and each pair of
+            numbers, in order, is the same text or within ``rtol`` of each other (relative).
+    """
     if a == b:
         return True
     if _NUMBER.sub("#", a) != _NUMBER.sub("#", b):
@@ -241,50 +340,70 @@ def _parameters(robot: Robot) -> dict[str, object]:
     }
 
 
-def compiler() -> str:
-    """The C compiler to use (``$CC``, else ``cc``/``gcc``/``clang`` on the PATH)."""
-    for cand in (os.environ.get("CC"), "cc", "gcc", "clang"):
-        if cand and shutil.which(cand):
-            return cand
-    raise CompilerError("no C compiler found: install gcc or clang (e.g. 'apt-get install gcc') or set $CC")
+#: The compiler, its runs and the cache live in :mod:`naoopt.toolchain`; these names stay here.
+compiler = toolchain.compiler
+cache_dir = toolchain.cache_dir
 
 
 def compile_shared(source: Path, target: Path, flags: tuple[str, ...] = DEFAULT_FLAGS) -> Path:
-    """Compile ``source`` into the shared library ``target`` (written to a temporary file, then renamed)."""
-    tmp = target.with_name(f".{target.name}.{os.getpid()}.tmp")
-    cmd = [compiler(), "-fPIC", "-shared", *flags, str(source), "-o", str(tmp), "-lm"]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    if proc.returncode != 0:
-        tmp.unlink(missing_ok=True)
-        raise CompilerError(f"compiling {source.name} failed ({' '.join(cmd)}): {proc.stderr.strip()[:2000]}")
-    os.replace(tmp, target)
-    return target
+    """Compile ``source`` into the shared library ``target`` (a temporary file, then renamed).
 
+    Args:
+        source: The C file.
+        target: The shared library to write.
+        flags: Compiler flags (default :data:`DEFAULT_FLAGS`).
 
-def cache_dir() -> Path:
-    """Where compiled libraries are cached: ``$NAOOPT_CACHE`` or ``~/.cache/naoopt``."""
-    path = Path(os.environ.get("NAOOPT_CACHE") or Path.home() / ".cache" / "naoopt")
-    path.mkdir(parents=True, exist_ok=True)
-    return path
+    Returns:
+        ``target``.
+
+    Raises:
+        CompilerError: No compiler, or the compilation failed.
+    """
+    return toolchain.compile_shared(source, target, flags)
 
 
 def compiled(source: Path, flags: tuple[str, ...] = DEFAULT_FLAGS) -> Path:
-    """The shared library of ``source`` compiled with ``flags``, from the cache (keyed by the hash
-    of the source text and the flags) or compiled into it."""
-    key = hashlib.sha256(source.read_bytes() + "\0".join(flags).encode()).hexdigest()[:24]
-    target = cache_dir() / f"{source.stem}-{key}.so"
-    if not target.exists():
-        compile_shared(source, target, flags)
-    return target
+    """The shared library of ``source`` compiled with ``flags``, from the cache or compiled into it.
+
+    Args:
+        source: The C file.
+        flags: Compiler flags (default :data:`DEFAULT_FLAGS`).
+
+    Returns:
+        The library in the cache (:func:`cache_dir`), keyed by the source's text and the flags.
+
+    Raises:
+        CompilerError: The library is not cached, and there is no compiler or the compilation
+            failed.
+    """
+    return toolchain.cached_shared(source, flags)
 
 
 def load(folder: object, flags: tuple[str, ...] | None = None, fallback: bool = True) -> dict[str, ca.Function]:
     """The compiled functions of a generated folder, by package name, as ``casadi.external``.
 
-    The library the manifest names is used when it was built from the folder's source with
-    the same flags; otherwise the source is compiled into the cache. Without a C compiler, and
-    with ``fallback``, the symbolic functions are rebuilt and evaluated by CasADi instead (only
-    for a built-in model whose parameters match the manifest's hash).
+    The library the manifest names is used when it exists, was built with the same flags, is
+    not older than the source and the source's hash is the manifest's; otherwise the source is
+    compiled into the cache (:func:`compiled`). Without a C compiler, and with ``fallback``, the
+    symbolic functions are rebuilt and evaluated by CasADi instead (only for a built-in model
+    whose parameters match the manifest's hash).
+
+    Args:
+        folder: A folder written by :func:`generate` (``naoopt codegen``), with its
+            ``manifest.json``.
+        flags: The compiler flags (default: the manifest's).
+        fallback: Rebuild the symbolic functions where the library cannot be compiled (no
+            compiler, or a failed compilation); False raises instead.
+
+    Returns:
+        The functions by package name (the manifest's, as :func:`functions` names them), each a
+            ``casadi.external`` of the compiled library; with the fallback, the symbolic
+            ``casadi.Function`` of :func:`functions`.
+
+    Raises:
+        InputError: ``folder`` has no ``manifest.json``.
+        CompilerError: The library had to be compiled and could not be, and ``fallback`` is
+            False or the folder's model is not a built-in one with the manifest's parameters.
     """
     folder = Path(os.fspath(folder)).resolve()  # type: ignore[arg-type]
     path = folder / "manifest.json"
@@ -320,7 +439,16 @@ def _symbolic_fallback(manifest: dict[str, object]) -> dict[str, ca.Function]:
 
 
 def makefile(base: str) -> str:
-    """The Makefile of a generated C pair ``<base>.c``/``.h`` with an ``example.c`` (static and shared library)."""
+    """The Makefile of a generated C pair ``<base>.c``/``.h`` with an ``example.c``.
+
+    Args:
+        base: The C base name, ``naoopt_<model>``.
+
+    Returns:
+        The Makefile's text: ``make`` builds the static library ``lib<base>.a``, the shared library
+            ``lib<base>.so`` and the ``example`` program with nothing beyond libm; ``make clean``
+            removes them; ``CC`` and ``CFLAGS`` (default ``-O2``) may be set.
+    """
     return f"""# Builds lib{base}.a, lib{base}.so and the example program; needs only a C compiler and libm.
 CC ?= cc
 CFLAGS ?= -O2

@@ -209,3 +209,15 @@ def test_bad_input(tmp_path: Path) -> None:
         codegen.generate(models.paper(), tmp_path / "x", support=None)  # type: ignore[arg-type]
     with pytest.raises(naoopt.InputError, match="out"):
         codegen.generate(models.paper(), tmp_path / "no" / "such" / "dir")
+
+
+def test_the_generator_hash_sees_code_not_docstrings_or_comments(tmp_path: Path) -> None:
+    src = tmp_path / "m.py"
+    src.write_text('"""Module."""\n\n\ndef f(x):\n    """Doc."""\n    return x + 1  # one\n')
+    base = codegen.code_text(src)
+    src.write_text('"""Module, longer."""\n\n\ndef f(x):\n    """Doc,\n    edited."""\n\n    return x + 1  # two\n')
+    assert codegen.code_text(src) == base
+    src.write_text('"""Module."""\n\n\ndef f(x):\n    """Doc."""\n    return x + 2  # one\n')
+    assert codegen.code_text(src) != base
+    src.write_text('"""Module."""\n\n\ndef f(x):\n    """Doc."""\n    return "x + 1"\n')  # a string, not a docstring
+    assert codegen.code_text(src) != base

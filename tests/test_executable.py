@@ -18,7 +18,7 @@ from naoopt import InputError, cli, kinematics, models
 from naoopt.gait import analysis
 from naoopt.gait.problem import load_problem
 from naoopt.optimise import Settings, optimise
-from naoopt.results import pipeline
+from naoopt.results import folder as results_folder
 
 N = 60
 DENSE = 10 * N
@@ -74,7 +74,7 @@ def test_dense_speeds_within_the_limits(which, request):
     # the same from central differences of the dense angles (independent of the AD derivatives)
     num = np.max(np.abs(_numerical_qd(dense)), axis=0)
     assert np.all(num <= limit * (1 + 1e-3)), dict(zip(known.NAOQI_JOINTS, num / limit))
-    v = pipeline.verify(problem, Settings.from_table(problem.optimise, robot), result, robot)
+    v = results_folder.verify(problem, Settings.from_table(problem.optimise, robot), result, robot)
     assert v["speed_violations"] == [] and v["max_speed_ratio"] <= 1.0
 
 
@@ -136,13 +136,13 @@ def test_malformed_keys_refused_before_any_computation(folder, monkeypatch, caps
     def must_not_run(*args, **kwargs):
         raise AssertionError("computed on a bad [optimise] table")
 
-    monkeypatch.setattr(pipeline.analysis, "analyse", must_not_run)
-    monkeypatch.setattr(pipeline, "optimise", must_not_run)
+    monkeypatch.setattr(results_folder.analysis, "analyse", must_not_run)
+    monkeypatch.setattr(results_folder, "optimise", must_not_run)
     name = "bad_" + key.replace(".", "_")
     path = known.write_problem(folder, name, known.problem_variant("paper_walk", N, options))
     out = folder / f"results_{name}"
     with pytest.raises(InputError) as exc:
-        pipeline.run_optimise(path, out=out, quiet=True)
+        results_folder.run_optimise(path, out=out, quiet=True)
     assert exc.value.argument == key
     assert cli.main(["optimise", str(path), "--out", str(out), "--quiet"]) == 2
     err = capsys.readouterr().err.splitlines()

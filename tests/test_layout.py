@@ -19,7 +19,7 @@ import naoopt
 ROOT = Path(naoopt.__file__).parent
 #: The layers, lowest first: a module may import from its own layer and those below it only.
 LAYERS = (
-    ("errors", "_validate", "_spatial", "_files", "_canonical"),
+    ("errors", "_validate", "_spatial", "_files", "_canonical", "toolchain"),
     ("models",),
     ("kinematics",),
     ("dynamics",),
@@ -29,7 +29,7 @@ LAYERS = (
     ("simulate",),
     ("sweep",),
     ("export",),
-    ("bench", "regenerate", "cli", "__main__"),
+    ("bench", "commands", "cli", "__main__"),
 )
 
 
@@ -209,3 +209,21 @@ def test_stages_are_attributes_of_the_package():
     assert out == ["paper", "naoopt.optimise.solvers.rounds", "0.5"]
     with pytest.raises(AttributeError, match="no attribute 'nothing'"):
         naoopt.nothing  # noqa: B018
+
+
+def test_a_solver_takes_the_problems_functions_not_the_robot():
+    """The SQP and IPOPT get the kernel they evaluate (built in the kernel layer), not the model:
+    no solver module imports the models, the kinematics, the dynamics or the kernel's builder."""
+    import inspect
+
+    from naoopt.optimise.solvers import ipopt, qp, sqp
+
+    g = _graph()
+    for mod in ("naoopt.optimise.solvers.sqp", "naoopt.optimise.solvers.ipopt", "naoopt.optimise.solvers.qp"):
+        reach = {d for d in g[mod] if d.startswith(("naoopt.models", "naoopt.kinematics", "naoopt.dynamics"))}
+        reach |= {d for d in g[mod] if d in ("naoopt.optimise.kernel.sources", "naoopt.optimise.kernel.symbolic")}
+        assert not reach, f"{mod} imports {sorted(reach)}"
+    for fn in (sqp.solve, sqp.prepare, ipopt.solver, ipopt.all_rows, qp.solve):
+        params = inspect.signature(fn).parameters
+        assert "robot" not in params, f"{fn.__module__}.{fn.__name__} takes the robot"
+    assert list(inspect.signature(sqp.solve).parameters)[:2] == ["lay", "kernel"]

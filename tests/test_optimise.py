@@ -23,10 +23,10 @@ from naoopt import InputError, cli, models
 from naoopt.gait import GaitParameters, analysis, motion, splines
 from naoopt.gait.problem import Problem, load_problem
 from naoopt.optimise import Builder, Result, Settings, TorsoSpline, optimise
-from naoopt.results import pipeline
+from naoopt.results import folder as results_folder
 
 N = 60  # solver samples per cycle
-DENSE = 10 * N  # the dense re-evaluation (pipeline.VERIFY_FACTOR times N)
+DENSE = 10 * N  # the dense re-evaluation (results_folder.VERIFY_FACTOR times N)
 KNEES = [known.NAOQI_JOINTS.index(j) for j in ("LKneePitch", "RKneePitch")]
 
 
@@ -117,8 +117,8 @@ def test_dense_joint_and_torque_limits(dense, paper_robot, problem, settings):
 
 # --- 2. the cost --------------------------------------------------------------------------------
 def test_optimised_cost_below_paper_baseline(baseline, on_grid, solved, settings):
-    paper = pipeline.cost(baseline, settings)
-    optimised = pipeline.cost(on_grid, settings)
+    paper = results_folder.cost(baseline, settings)
+    optimised = results_folder.cost(on_grid, settings)
     assert paper > solved.objective
     assert optimised == pytest.approx(solved.objective, rel=1e-6)  # an independent re-evaluation
     # pipeline.cost by hand: the weighted squared torques integrated over the cycle
@@ -131,7 +131,7 @@ def test_initial_objective_is_the_start_point_cost(problem, paper_robot, solved,
     """optimise starts from the paper's torso splines (TorsoSpline.fit of the problem's gait)."""
     p0 = solved.spline.fit(problem.gait)
     start = analysis.analyse(problem, paper_robot, hips=(solved.spline.hips, p0), check=False)
-    assert pipeline.cost(start, settings) == pytest.approx(solved.initial_objective, rel=1e-6)
+    assert results_folder.cost(start, settings) == pytest.approx(solved.initial_objective, rel=1e-6)
 
 
 @pytest.mark.parametrize("cost", ["torque", "energy"])
@@ -147,7 +147,7 @@ def test_nlp_objective_matches_pipeline_cost(problem, paper_robot, cost):
     f = float(ca.Function("f", [nlp["x"]], [nlp["f"]])(p0))
     torso = p0[: b.spline.n_params]
     a = analysis.analyse(problem, paper_robot, hips=(b.spline.hips, torso), check=False, weights=s.weights)
-    assert f == pytest.approx(pipeline.cost(a, s), rel=1e-9)
+    assert f == pytest.approx(results_folder.cost(a, s), rel=1e-9)
 
 
 # --- 3. periodicity by construction ---------------------------------------------------------------
@@ -283,13 +283,13 @@ def test_bad_optimise_table_fails_before_solving(tmp_path, monkeypatch, capsys):
     def must_not_run(*args, **kwargs):
         raise AssertionError("the optimiser ran on a bad [optimise] table")
 
-    monkeypatch.setattr(pipeline, "optimise", must_not_run)
+    monkeypatch.setattr(results_folder, "optimise", must_not_run)
     path = known.write_problem(tmp_path, "bad_cost", known.problem_variant("paper_walk", N, {"cost": "speed"}))
     problem = load_problem(path)  # the file is well-formed; its [optimise] table is checked with the model
     assert problem.optimise["cost"] == "speed"
     out = tmp_path / "results"
     with pytest.raises(InputError) as exc:
-        pipeline.run_optimise(path, out=out, quiet=True)
+        results_folder.run_optimise(path, out=out, quiet=True)
     assert exc.value.argument == "optimise.cost"
     assert not out.exists()
     assert cli.main(["optimise", str(path), "--out", str(out), "--quiet"]) == 2
@@ -357,7 +357,7 @@ def _raised_torso(problem: Problem, robot: models.Robot, dz: float) -> tuple[Set
 
 def test_verify_reports_out_of_reach(problem, paper_robot):
     s, r = _raised_torso(problem, paper_robot, 0.035)
-    v = pipeline.verify(problem, s, r, paper_robot)
+    v = results_folder.verify(problem, s, r, paper_robot)
     assert v["samples"] == DENSE
     assert v["min_reach"] < 0
     assert v["max_knee_margin_excess"] > 0
@@ -368,7 +368,7 @@ def test_verify_counts_undefined_zmp_as_violations(problem, paper_robot):
     dense = analysis.analyse(problem, paper_robot, samples=DENSE, hips=(r.spline.hips, r.params), check=False)
     undefined = int(np.sum(np.isnan(dense.margins)))
     assert undefined > 0
-    v = pipeline.verify(problem, s, r, paper_robot)
+    v = results_folder.verify(problem, s, r, paper_robot)
     assert v["samples_below_margin"] == int(np.sum(~(dense.margins >= s.zmp_margin - 1e-6)))
 
 
@@ -379,7 +379,7 @@ def test_the_two_evaluators_reach_one_optimum_with_one_compiled_library(folder, 
     to 1e-5), and no compilation for the second problem (one library per model)."""
     import subprocess
 
-    from naoopt.optimise.kernel import sources as library
+    from naoopt import toolchain  # every compiler run of the package
 
     first = load_problem(known.write_problem(folder, "ev_a", known.problem_variant("paper_walk", 50, {"tol": 1e-9})))
     text = known.problem_variant("paper_walk", 50, {"tol": 1e-9}, weights={"LHipRoll": 2.0, "RKneePitch": 0.5})
@@ -390,7 +390,7 @@ def test_the_two_evaluators_reach_one_optimum_with_one_compiled_library(folder, 
     optimise(first, quiet=True, robot=paper_robot)  # compiles the model's library if it is not cached
     calls = []
     real = subprocess.run
-    monkeypatch.setattr(library.subprocess, "run", lambda *a, **k: calls.append(a) or real(*a, **k))
+    monkeypatch.setattr(toolchain.subprocess, "run", lambda *a, **k: calls.append(a) or real(*a, **k))
     for p in (first, second):
         c = optimise(p, quiet=True, robot=paper_robot)
         v = optimise(p, quiet=True, robot=paper_robot, evaluator="casadi")

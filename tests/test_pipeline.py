@@ -20,7 +20,7 @@ import pytest
 
 from naoopt import cli
 from naoopt.gait.problem import load_problem
-from naoopt.results import pipeline
+from naoopt.results import compare, folder
 
 N = 60
 NAME = "walk"
@@ -40,10 +40,10 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> SimpleNamespace:
     problems, out = base / "problems", base / "results"
     problems.mkdir()
     path = known.write_problem(problems, NAME, known.problem_variant("paper_walk", N))
-    summary, target, ok = pipeline.run_optimise(path, out=out, quiet=True)
+    summary, target, ok = folder.run_optimise(path, out=out, quiet=True)
     before = _snapshot(target)
     path.write_text(known.problem_variant("paper_walk", 40, INFEASIBLE))
-    bad_summary, bad_target, bad_ok = pipeline.run_optimise(path, out=out, quiet=True)
+    bad_summary, bad_target, bad_ok = folder.run_optimise(path, out=out, quiet=True)
     return SimpleNamespace(
         path=path,
         out=out,
@@ -95,7 +95,7 @@ def test_summary_json(runs):
     assert s["optimised"]["zmp"]["min_margin"] >= s["settings"]["zmp_margin"] - 1e-6
     assert s["baseline"]["zmp"]["min_margin"] < s["optimised"]["zmp"]["min_margin"]  # the paper's ZMP leaves the sole
     v = s["verification"]
-    assert v["samples"] == pipeline.VERIFY_FACTOR * N == 10 * N
+    assert v["samples"] == folder.VERIFY_FACTOR * N == 10 * N
     assert v["required_zmp_margin"] == s["settings"]["zmp_margin"]
     assert 0 <= v["min_zmp_margin"] and v["samples_outside_polygon"] == 0
     assert v["max_torque_excess"] <= 0 and v["max_joint_limit_excess"] <= 0
@@ -183,7 +183,7 @@ def test_cli_compare(runs, capsys):
     captured = capsys.readouterr()
     assert captured.err == ""
     lines = captured.out.splitlines()
-    assert captured.out == pipeline.table(runs.summary) + "\n"
+    assert captured.out == compare.table(runs.summary) + "\n"
     header = ["paper", "preview", "preview+mb", "optimised", "change"]
     assert [line.split() for line in lines].count(header) == 1  # the column header: all four gaits
     for j in known.NAOQI_JOINTS:
@@ -212,7 +212,7 @@ def test_preview_gaits_are_written_beside_the_others(runs):
 
 def test_table_shows_the_preview_rows_only_where_there_are_preview_gaits(runs):
     s = runs.summary
-    lines = pipeline.table(s).splitlines()
+    lines = compare.table(s).splitlines()
     row = next(line for line in lines if line.startswith("ZMP error/plan max mm"))
     cells = row[22:].split()
     assert cells[0] == "n/a" and cells[3] == "n/a"
@@ -222,7 +222,7 @@ def test_table_shows_the_preview_rows_only_where_there_are_preview_gaits(runs):
     assert float(ratio[1]) == 1.0
     assert float(ratio[3]) == pytest.approx(s["optimised"]["cost"] / s["preview"]["cost"], abs=6e-4)
     old = {k: v for k, v in s.items() if k not in ("preview", "preview_multibody")}  # an older folder
-    old_lines = pipeline.table(old).splitlines()
+    old_lines = compare.table(old).splitlines()
     assert [line.split() for line in old_lines].count(["paper", "optimised", "change"]) == 1
     assert not any(line.startswith(("ZMP error/plan", "cost / preview")) for line in old_lines)
 

@@ -10,9 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from naoopt import regenerate
 from naoopt.cli import main
-from naoopt.simulate.pipeline import run_simulate
+from naoopt.commands import regenerate
+from naoopt.simulate import run_simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 #: Image files in git at most, and their size (bytes): the figures the README and docs show.

@@ -31,9 +31,9 @@ def test_a_vector_of_the_wrong_size_is_named(builder, name):
     else:
         args[name] = args[name][:-1]
     with pytest.raises(InputError, match=name):
-        sqp.solve(lay, b.robot, **args)
+        sqp.solve(lay, b.kernel("compiled"), **args)
 
 
 def test_prepare_wants_a_layout(builder):
     with pytest.raises(InputError, match="lay"):
-        sqp.prepare("layout", builder.robot)  # type: ignore[arg-type]
+        sqp.prepare("layout", builder.kernel("compiled"))  # type: ignore[arg-type]

@@ -218,7 +218,7 @@ def bench_optimise(
         ("ipopt + MUMPS unscaled ", {"mumps_permuting_scaling": 0, "mumps_scaling": 0}),
         ("ipopt + SPRAL          ", {"linear_solver": "spral"}),
     ):
-        S = solver(b.layout, robot, b.settings, "compiled", True, options=opts)
+        S = solver(b.layout, b.kernel("compiled"), b.settings, True, options=opts)
         t0 = time.perf_counter()
         sol = S(x0=x0, p=b.data(), lbg=b.bounds()[0], ubg=b.bounds()[1])
         st = S.stats()
@@ -230,7 +230,7 @@ def bench_optimise(
 
     lbg, ubg, _ = b.bounds()
     t0 = time.perf_counter()
-    r = sqp.solve(b.layout, robot, b.data(), x0, lbg, ubg)
+    r = sqp.solve(b.layout, b.kernel("compiled"), b.data(), x0, lbg, ubg)
     lines.append(
         f"  Gauss-Newton SQP + DAQP: {r.status}, {r.iterations:3d} it, solve {time.perf_counter() - t0:6.3f} s, "
         f"objective {r.f:.7f} (cold, from the same start)"

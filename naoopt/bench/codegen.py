@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import codegen
+from .. import codegen, toolchain
 from ..errors import CompilerError, InputError
 from ..models import Robot
 
@@ -147,23 +147,17 @@ def _pinocchio_flags() -> tuple[list[str], list[str]]:
     return cflags, [f"-L{prefix / 'lib'}", "-lpinocchio_default", f"-Wl,-rpath,{prefix / 'lib'}"]
 
 
-def _run(cmd: list[str], what: str, cwd: Path | None = None) -> None:
-    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
-    if proc.returncode != 0:
-        raise CompilerError(f"{what} failed: {proc.stderr.strip()[:3000]}")
-
-
 def _compile_pinocchio(header: Path) -> Path:
     """``src/pinocchio_main.cpp`` compiled to an object file against the generated ``header``
     (``bench_model.hpp``), cached by the text of both (a minute of g++)."""
     main = SRC / "pinocchio_main.cpp"
     key = hashlib.sha256(main.read_bytes() + b"\0" + header.read_bytes()).hexdigest()[:16]
-    obj = codegen.cache_dir() / f"bench_pinocchio-{key}.o"
+    obj = toolchain.cache_dir() / f"bench_pinocchio-{key}.o"
     if obj.exists():
         return obj
     tmp = obj.with_name(f".{obj.name}.{os.getpid()}.tmp")
     cmd = ["g++", *_pinocchio_flags()[0], f"-I{header.parent}", "-c", str(main), "-o", str(tmp)]
-    _run(cmd, "compiling the Pinocchio benchmark")
+    toolchain.run(cmd, "compiling the Pinocchio benchmark")
     os.replace(tmp, obj)
     return obj
 
@@ -220,13 +214,15 @@ def bench_codegen(robot: Robot, support: str = "r_sole", n: int = 1000, loops: i
         manifest = json.loads((folder / "manifest.json").read_text())
         base = manifest["source"][:-2]
         t0 = time.perf_counter()
-        codegen.compile_shared(folder / manifest["source"], folder / manifest["library"])
+        toolchain.compile_shared(folder / manifest["source"], folder / manifest["library"], codegen.DEFAULT_FLAGS)
         t_cc = time.perf_counter() - t0
-        cc = codegen.compiler()
-        _run([cc, *codegen.DEFAULT_FLAGS, "-c", manifest["source"], "-o", base + ".o"], f"compiling {base}.c", folder)
+        cc = toolchain.compiler()
+        toolchain.run(
+            [cc, *codegen.DEFAULT_FLAGS, "-c", manifest["source"], "-o", base + ".o"], f"compiling {base}.c", folder
+        )
         macros = [f'-DNAOOPT_HEADER="{base}.h"', f"-DNAOOPT_PREFIX={base}_"]
         loops_c = [cc, *codegen.DEFAULT_FLAGS, f"-I{folder}", *macros, "-c", str(SRC / "loops.c"), "-o", "loops.o"]
-        _run(loops_c, "compiling loops.c", folder)
+        toolchain.run(loops_c, "compiling loops.c", folder)
         header = tmp / "bench_model.hpp"
         header.write_text(_model_header(robot, support))
         print("compiling the Pinocchio benchmark (about a minute the first time) ...", file=sys.stderr)
@@ -235,7 +231,7 @@ def bench_codegen(robot: Robot, support: str = "r_sole", n: int = 1000, loops: i
         t_pin = time.perf_counter() - t0
         exe = folder / "bench"
         objs = [str(obj), "loops.o", base + ".o"]
-        _run(["g++", *objs, "-o", str(exe), *_pinocchio_flags()[1], "-lm"], "linking the benchmark", folder)
+        toolchain.run(["g++", *objs, "-o", str(exe), *_pinocchio_flags()[1], "-lm"], "linking the benchmark", folder)
         proc = subprocess.run([str(exe), str(states), str(loops)], capture_output=True, text=True, preexec_fn=_pin)
         if proc.returncode != 0:
             raise CompilerError(f"the benchmark program failed: {proc.stderr.strip()[:2000]}")

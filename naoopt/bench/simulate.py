@@ -17,7 +17,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from .. import models
-from ..simulate import measure, pipeline, plan, robot, run, tasks
+from ..simulate import measure, plan, replay, robot, run, tasks
 from ..simulate.settings import CONTROLS, SimSettings
 
 TASK_KP = (10, 20, 40, 80, 160, 320)
@@ -49,7 +49,7 @@ def _grid(title: str, kps: tuple, kds: tuple, cell: Callable[[float, float], str
 
 def bench_simulate(folder: str = "results/paper_walk_v5") -> str:
     """The three measurements above for the results folder ``folder``."""
-    path, _, problem, base, keys = pipeline.prepare(folder)
+    path, _, problem, base, keys = replay.prepare(folder)
     bot, poly = models.load(problem.model), problem.support_polygon
     gaits = {k: plan.load_plan(Path(path) / f"{k}.csv") for k in keys if k in ("baseline", "optimised")}
     slow = tasks.slow_gait(bot, poly)

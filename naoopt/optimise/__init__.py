@@ -1,11 +1,9 @@
 """The optimisation stage: the minimum-torque torso under ZMP limits, its compiled kernel, its
 solvers and the dense verification of a solution.
 
-Subpackages, in the order data flows: :mod:`~naoopt.optimise.kernel` (the per-sample function of
-a model, as compiled C) -> :mod:`~naoopt.optimise.problem` (settings, splines, constraint rows,
-the Builder, the layout and the NLP's functions) -> :mod:`~naoopt.optimise.result` (a solve's
-outcome and its re-check) -> :mod:`~naoopt.optimise.solvers` (working set, QP, SQP, IPOPT, rounds,
-planner). The long story is in the documentation's optimisation page.
+Subpackages, in the order data flows: :mod:`~naoopt.optimise.kernel` (the per-sample C function) ->
+:mod:`~naoopt.optimise.problem` (settings, splines, rows, Builder, layout) -> :mod:`~naoopt.optimise.result`
+-> :mod:`~naoopt.optimise.solvers` (working set, QP, SQP, IPOPT, rounds, planner).
 """
 
 from __future__ import annotations

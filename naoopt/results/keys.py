@@ -20,11 +20,13 @@ SOLVE_PARTS = ("samples", "knee_margin", "gait", "support_polygon", "contact", "
 
 
 def problem_key(problem: Problem, robot: Robot, settings: Settings, simulate: bool = True) -> str:
-    """The SHA-256 (hex) of everything a problem's results depend on: the model's identity
-    (:attr:`~naoopt.models.Robot.parameter_hash`), the problem's sample count, knee margin, gait,
-    support polygon, contact, ground and preview options, the checked ``[optimise]`` settings
-    (defaults filled in, so writing a default out changes nothing) and, with ``simulate``, its
-    ``[simulate]`` table. Not its name or its path.
+    """The key of a problem: the SHA-256 of everything its results depend on.
+
+    That is the model's name and identity (:attr:`~naoopt.models.Robot.parameter_hash`), the
+    problem's sample count, knee margin, gait, support polygon, contact, ground and preview
+    options (:data:`SOLVE_PARTS`), the checked ``[optimise]`` settings (defaults filled in, so
+    writing a default out changes nothing) and, with ``simulate``, its ``[simulate]`` table. Not
+    its name or its path.
 
     Args:
         problem: A problem file as read (:func:`naoopt.gait.load_problem`).

@@ -55,7 +55,21 @@ GROUPS = (
 
 
 def columns(a: Analysis) -> dict[str, list[object]]:
-    """The CSV columns of a gait, by name."""
+    """The CSV columns of a gait, by name.
+
+    Args:
+        a: The gait sampled through the model (:class:`naoopt.gait.Analysis`).
+
+    Returns:
+        Column name -> one value per sample, in the CSV's order: ``t`` (s), ``support`` (the stance
+            sole), ``phase`` (``single`` or ``double``); ``q_<joint>``, ``qd_<joint>``,
+            ``qdd_<joint>``, ``tau_<joint>`` (rad, rad/s, rad/s^2, N m; NAOqi's joint names);
+            ``zmp_x``, ``zmp_y`` (m, in the stance sole's frame), ``zmp_margin`` (m, positive
+            inside), ``fz`` (N); ``torso_<x|y|z>``, ``l_sole_<x|y|z>``, ``r_sole_<x|y|z>`` (m); for
+            each sole ``f_<sole>_<x|y|z>`` (N), ``cop_<sole>_<x|y>`` (m; empty where it carries no
+            load) and ``tz_<sole>`` (N m), in that sole's frame; ``qd_numerical_<joint>`` and
+            ``qdd_numerical_<joint>`` (central differences of the sampled angles).
+    """
     d, cols = a.data, {"t": list(a.t), "support": a.support, "phase": a.phase}
     for key in ("q", "qd", "qdd", "tau"):
         for i, j in enumerate(JOINT_NAMES):
@@ -84,7 +98,14 @@ def columns(a: Analysis) -> dict[str, list[object]]:
 
 
 def write_csv(path: Path, a: Analysis) -> None:
-    """One row per sample."""
+    """Write a gait's CSV: a header of :func:`columns`' names, then one row per sample.
+
+    Floats are written with 10 significant digits.
+
+    Args:
+        path: The file to write.
+        a: The gait (:class:`naoopt.gait.Analysis`).
+    """
     cols = columns(a)
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
@@ -94,21 +115,41 @@ def write_csv(path: Path, a: Analysis) -> None:
 
 
 def write_json(path: Path, data: object) -> None:
-    """Pretty JSON."""
+    """Write ``data`` as JSON, indented by two spaces, with a final newline.
+
+    Args:
+        path: The file to write.
+        data: Anything :func:`json.dumps` takes.
+    """
     path.write_text(json.dumps(data, indent=2) + "\n")
 
 
 def write_summary(folder: Path, summary: dict[str, Any]) -> None:
-    """``summary.json`` of ``summary`` without its ``timing`` block, which goes to
-    :data:`TIMING_FILE` beside it (so that the summary of the same numbers is the same file)."""
+    """Write ``summary.json`` of ``summary`` without its ``timing`` block, which goes to
+    :data:`TIMING_FILE` beside it (so that the summary of the same numbers is the same file).
+
+    Args:
+        folder: The results folder.
+        summary: The summary; its ``timing`` block, if any and not empty, is written apart.
+    """
     write_json(folder / "summary.json", {k: v for k, v in summary.items() if k != "timing"})
     if summary.get("timing"):
         write_json(folder / TIMING_FILE, summary["timing"])
 
 
 def read_summary(folder: Path) -> dict[str, Any]:
-    """``summary.json`` of a results folder, with :data:`TIMING_FILE`'s content (if any) as its
-    ``timing`` block. Raises ``OSError`` or ``json.JSONDecodeError`` as reading does."""
+    """``summary.json`` of a results folder, with :data:`TIMING_FILE`'s content as its ``timing``.
+
+    Args:
+        folder: The results folder.
+
+    Returns:
+        The summary; with a ``timing`` block where :data:`TIMING_FILE` is there and readable.
+
+    Raises:
+        OSError: ``summary.json`` cannot be read.
+        json.JSONDecodeError: ``summary.json`` is not JSON.
+    """
     summary = json.loads((folder / "summary.json").read_text())
     try:
         summary["timing"] = json.loads((folder / TIMING_FILE).read_text())
@@ -118,15 +159,32 @@ def read_summary(folder: Path) -> dict[str, Any]:
 
 
 def file_sha256(path: Path) -> str:
-    """SHA-256 (hex) of a file's bytes."""
+    """SHA-256 (hex) of a file's bytes.
+
+    Args:
+        path: The file.
+
+    Returns:
+        64 hexadecimal digits.
+    """
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
 def carry_simulations(old: Path, new: Path, summary: dict[str, Any]) -> list[str]:
-    """Copy the simulations of an earlier results folder ``old`` into the new one ``new`` where
-    they still hold: ``sim_<gait>/`` whose ``simulation.json`` names the plan (``plan_sha256``)
-    that ``new/<gait>.csv`` is, byte for byte, and the problem key that ``summary`` has. Their
-    entries of ``old``'s ``summary.json -> simulation`` go into ``summary``. Returns the gaits kept.
+    """Copy the simulations of an earlier results folder into the new one where they still hold.
+
+    A simulation ``sim_<gait>/`` of ``old`` holds where its ``simulation.json`` names the plan
+    (``plan_sha256``) that ``new/<gait>.csv`` is, byte for byte, and the problem key that
+    ``summary`` has. Nothing is copied where ``old`` has no readable ``summary.json``.
+
+    Args:
+        old: The earlier results folder.
+        new: The folder being written (its CSVs already there).
+        summary: The new summary; the kept gaits' entries of ``old``'s ``summary.json ->
+            simulation`` are added to its ``simulation`` block, in place.
+
+    Returns:
+        The gaits whose simulations were kept, in the earlier summary's order.
     """
     kept: list[str] = []
     try:
@@ -172,8 +230,24 @@ def _fork_helper(processes: int | None) -> bool:
 def plot_all(folder: Path, gaits: dict[str, Analysis], processes: int | None = None) -> list[str]:
     """Write every plot of the gaits (overlaid) into ``folder``; returns the file names.
 
-    ``processes``: 2 draws every other figure in a forked child process at the same time
-    (default where fork is safe and there are two cores), 1 all of them here."""
+    The plots: the paper's Figs. 2-7 (joint angles and torques per leg), Figs. 8-9 (the
+    accelerations of m2 and m3 in the world frame), ``trajectories.png``, ``zmp.png`` and
+    ``feet.png``. The first gait gives the double-support bands and the stance soles drawn.
+
+    Args:
+        folder: The folder to write the PNG files into.
+        gaits: Label -> gait (:class:`naoopt.gait.Analysis`), in legend order, the first one
+            first.
+        processes: 2 draws every other figure in a forked child process at the same time
+            (default where fork is safe, on POSIX with one thread alive, and there are two
+            cores), 1 all of them here.
+
+    Returns:
+        The names of the files written, in drawing order.
+
+    Raises:
+        RuntimeError: The helper process drawing every other figure failed.
+    """
     # Figures straight from matplotlib.figure on the Agg canvas (no pyplot, no figure manager)
     # and a fixed layout per figure (tight_layout costs two extra draws of every figure).
     from matplotlib import rc_context

@@ -32,7 +32,24 @@ def _get(d: dict, *keys: str) -> object:
 
 
 def markdown(folders: list[Path]) -> str:
-    """Two tables: costs of every gait side by side, and what makes a gait executable."""
+    """Two tables: costs of every gait side by side, and what makes a gait executable.
+
+    Args:
+        folders: Results folders, each with its ``summary.json``; a row each, in this order,
+            named by the folder.
+
+    Returns:
+        Two Markdown tables, a blank line apart. The first: each gait's cost, the optimised gait's
+            change against the paper's and the corrected preview's (else the preview's), energy (J),
+            the ZMP margin (mm; on the problem's samples, and for the optimised gait at the dense
+            re-check) and the solver's iterations. The second: hip height (m), stance knee (rad),
+            peak speed over its limit, the preview's worst ZMP error (mm; planned and corrected),
+            whether the paper's and the optimised gait walk in simulation and their CoP errors (mm
+            RMS). Missing values read ``n/a``.
+
+    Raises:
+        InputError: A folder has no ``summary.json``, or it is not readable JSON.
+    """
     rows = [(f.name, _load(f)) for f in folders]
     out = [
         "| problem | model | cost: paper | preview | preview+mb | optimised | optimised vs paper | vs preview+mb "

@@ -11,12 +11,23 @@ import os
 import tempfile
 from pathlib import Path
 
-from ..results.pipeline import GAITS
+from ..results.compare import GAITS
 
 
 def update_summary(path: Path, simulation: dict[str, dict]) -> dict:
-    """Merge ``simulation`` (gait -> figures) into ``summary.json`` at ``path`` (the other gaits'
-    earlier figures are kept), written to a temporary file first and then renamed over it."""
+    """Merge a simulation's figures into a results folder's ``summary.json``.
+
+    The other gaits' earlier figures are kept; the file is written to a temporary file beside it
+    first and then renamed over it.
+
+    Args:
+        path: The ``summary.json`` of a results folder (``results/<problem>/summary.json``).
+        simulation: The figures by gait key (as :func:`~naoopt.simulate.measure.measure` gives
+            them), stored under ``simulation -> <gait>``.
+
+    Returns:
+        The summary as written.
+    """
     summary = json.loads(path.read_text())
     summary.setdefault("simulation", {}).update(simulation)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
@@ -42,7 +53,16 @@ def _fmt(v: object, scale: float = 1.0, spec: str = ".1f") -> str:
 
 
 def table(summary: dict) -> str:
-    """The simulated gaits of a summary side by side (the paper's first)."""
+    """The simulated gaits of a summary side by side (the paper's first), as ``naoopt compare`` prints them.
+
+    Args:
+        summary: A results folder's ``summary.json`` data.
+
+    Returns:
+        The table's text: the settings, one row a figure (verdict, CoP errors in mm, tracking,
+        torques, drift, ...), one column a gait, and notes on gaits that ran with other settings or
+        fell; or a one-line note when the summary has no simulation, or one of an older format.
+    """
     sim = summary.get("simulation") or {}
     titles = dict(GAITS)
     gaits = [k for k, _ in GAITS if k in sim] + sorted(k for k in sim if k not in titles)

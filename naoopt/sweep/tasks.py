@@ -1,10 +1,7 @@
 """What runs on the Dask workers: one point's optimisation, and the compiled derivatives built once.
 
-A point is solved into a temporary folder on the worker exactly as ``naoopt optimise`` writes it
-(:func:`naoopt.results.pipeline.optimise_problem`), and the folder's files come back to the client
-as bytes, which writes them: the workers need no file system shared with the client. Whatever
-fails in a point (the solver, an unreachable gait, an exception) comes back as a failed point
-with its report; it never stops the sweep.
+:func:`solve_point` solves a point as ``naoopt optimise`` does and returns its folder's files as
+bytes; whatever fails in it comes back as a failed point with its report.
 """
 
 from __future__ import annotations
@@ -69,7 +66,7 @@ def solve_point(problem: Problem, compiled: bool | None = None, library: tuple[s
     Returns a dict: ``ok``, ``folder`` (``<name>`` or ``<name>.failed``), ``files`` (relative path
     -> bytes), ``failure`` (the report of an exception, else None), ``point_time`` (s) and
     ``worker`` (the Dask worker's address)."""
-    from ..results.pipeline import optimise_problem
+    from ..results.folder import optimise_problem
 
     t0 = time.perf_counter()
     failure = None

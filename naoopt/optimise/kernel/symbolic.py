@@ -1,25 +1,8 @@
-"""The optimiser's per-sample kernel: one function per model and stance, shared by every problem.
+"""The optimiser's per-sample kernel in CasADi: one function per model and stance, shared by every problem.
 
-At a sample the NLP sees the robot only through the *local state* ``l`` (:data:`L_LAYOUT`, 24
-numbers, all in the stance sole's frame: the sole at the origin, the ground z = 0): the hip
-midpoint's position, velocity and acceleration; the other (swing) sole's origin, velocity and
-acceleration; and the other sole's wrench (double-support split: force, then moment about its
-origin, N and N m; zero in single support). A sample's motion is the local quadratic about it,
-``hips(t) = p + v t + a t^2 / 2`` and likewise the swing sole, through the closed-form IK (the
-stance leg's, the swing leg's coupled to its hip yaw-pitch, Section 3), so that the joint
-velocities and accelerations are exact (AD in t at t = 0). The inverse dynamics (Eq. 25, RNEA, the
-rotor inertia included) give the stance torques; the split subtracts ``J_other(q)^T w``.
-
-What a problem changes enters as numbers ``a`` (:data:`A_LAYOUT`): gravity in the sole frame (a
-slope), the upright torso's axes in the ground frame, the cost weights and the cost's kind. Gait,
-step length and time, feet, torso knots, limits and support polygons are all outside the kernel
-(in ``l``'s affine map and in the constraint rows), so one compiled library per model serves every
-problem (:mod:`~naoopt.optimise.kernel.sources`).
-
-Outputs ``y``: :data:`Y_LAYOUT`. The Jacobian is taken with respect to
-the entries of ``l`` that can be variables (:data:`DIRS`: the torso's 9, the swing sole's x and z
-with their rates, the wrench). The cost's Gauss-Newton block (:func:`gauss_newton`) uses that
-Jacobian only: the optimiser's Hessian needs no second derivatives of the dynamics.
+A sample's outputs y (:func:`sample`) and their Jacobian (:func:`jacobian`) from its local state l
+and a problem's numbers a, the cost's Gauss-Newton block (:func:`gauss_newton`) and the layouts of
+l, a and y. Why one kernel serves every problem: the documentation's optimisation page.
 """
 
 from __future__ import annotations
@@ -35,7 +18,11 @@ from ...errors import InputError
 from ...kinematics import inverse, inverse_coupled
 from ...models import Robot
 
-#: The per-sample outputs y: (name, size), in order.
+#: The per-sample outputs y: (name, size), in order: the ZMP (x, y in the stance sole's frame, m),
+#: q and qd (rad, rad/s, JOINT_NAMES' order), the torques (N m), the legs' reach margins (left, right; m,
+#: >= 0 in reach), the vertical reaction (N), the hip midpoint's and the swing sole's heights (m),
+#: the whole ground wrench at the stance sole's origin (force N, moment N m), the other sole's
+#: wrench w (l's) and the cost's integrand.
 Y_LAYOUT = (
     ("zmp", 2),
     ("q", 12),
@@ -52,7 +39,10 @@ Y_LAYOUT = (
 N_Y = sum(n for _, n in Y_LAYOUT)
 #: Index of the first entry of each output in y.
 Y = {name: sum(n for _, n in Y_LAYOUT[:k]) for k, (name, _) in enumerate(Y_LAYOUT)}
-#: The local state l: (name, size), in order (all in the stance sole's frame, SI units).
+#: The local state l: (name, size), in order, all in the stance sole's frame (the sole at the origin,
+#: the ground z = 0): the hip midpoint's position, velocity and acceleration (m, m/s, m/s^2); the
+#: other (swing) sole's origin, likewise; the other sole's wrench (force N, then moment N m about its
+#: origin: the double-support split's; zero in single support).
 L_LAYOUT = (("torso", 9), ("swing", 9), ("wrench", 6))
 N_L = sum(n for _, n in L_LAYOUT)
 #: The problem's numbers a: gravity (3, m/s^2, sole frame), the torso's axes in the ground frame
@@ -107,7 +97,26 @@ def _outputs(robot: Robot, step: int, loc: ca.SX, a: ca.SX) -> ca.SX:
 
 @cache
 def sample(robot: Robot, step: int) -> ca.Function:
-    """``nlp_y<step>``: (l, a) -> y at one sample of ``step`` (0: right stance, 1: left stance)."""
+    """The kernel's outputs at one sample, ``nlp_y<step>``: (l, a) -> y.
+
+    The sample's motion is the local quadratic of its state (``hips(t) = p + v t + a t^2 / 2``, the
+    swing sole likewise) through the closed-form IK (the stance leg's, the swing leg's coupled to
+    its hip yaw-pitch: Section 3, Eqs. 9-12), so the joint velocities and accelerations are exact
+    (AD in t at t = 0); the stance torques are the inverse dynamics (Eq. 25, by RNEA, the rotor
+    inertia included) less ``J_other(q)^T w``, the other sole's wrench w mapped to the joints.
+
+    Args:
+        robot: The model (:class:`~naoopt.models.Robot`).
+        step: 0 (right stance: the right sole is the stance sole) or 1 (left stance).
+
+    Returns:
+        A ``casadi.Function`` named ``nlp_y<step>`` (common subexpressions eliminated): ``l``
+            (:data:`N_L` = 24, :data:`L_LAYOUT`, the stance sole's frame, SI units) and ``a``
+            (:data:`N_A` = 27, :data:`A_LAYOUT`) -> ``y`` (:data:`N_Y` = 56, :data:`Y_LAYOUT`).
+
+    Raises:
+        InputError: ``step`` is not 0 or 1.
+    """
     loc, a = ca.SX.sym("l", N_L), ca.SX.sym("a", N_A)
     y = _outputs(robot, _step(step), loc, a)
     return ca.Function(f"nlp_y{step}", [loc, a], [y], ["l", "a"], ["y"], {"cse": True})
@@ -115,8 +124,20 @@ def sample(robot: Robot, step: int) -> ca.Function:
 
 @cache
 def jacobian(robot: Robot, step: int) -> ca.Function:
-    """``nlp_j<step>``: (l, a) -> (y, dy/dl) at one sample, the Jacobian (N_Y x :data:`N_D`) against
-    the entries :data:`DIRS` of l."""
+    """The kernel's outputs at one sample and their Jacobian, ``nlp_j<step>``: (l, a) -> (y, J).
+
+    Args:
+        robot: The model (:class:`~naoopt.models.Robot`).
+        step: 0 (right stance) or 1 (left stance).
+
+    Returns:
+        A ``casadi.Function`` named ``nlp_j<step>``: ``l`` (:data:`N_L`) and ``a`` (:data:`N_A`) ->
+            ``y`` (:data:`N_Y`, as :func:`sample`) and ``J`` = dy/dl against the entries :data:`DIRS`
+            of l, dense, :data:`N_Y` x :data:`N_D` (56 x 21).
+
+    Raises:
+        InputError: ``step`` is not 0 or 1.
+    """
     loc, a = ca.SX.sym("l", N_L), ca.SX.sym("a", N_A)
     y = _outputs(robot, _step(step), loc, a)
     J = ca.jacobian(y, loc)[:, list(DIRS)]
@@ -125,10 +146,19 @@ def jacobian(robot: Robot, step: int) -> ca.Function:
 
 @cache
 def gauss_newton() -> ca.Function:
-    """``nlp_gn``: (J, y, a) -> the cost's Gauss-Newton Hessian block at one sample (N_D x N_D):
-    ``2 s_t J_tau^T W J_tau`` for the squared torques, ``s_e phi''(P) dP dP^T`` for the smoothed
-    |power| ``phi(P) = sqrt(P^2 + eps^2)``, ``P = tau . qd`` (the convex outer function's curvature,
-    the inner functions' dropped). Positive semi-definite; exact where the torques are affine in l."""
+    """The cost's Gauss-Newton Hessian block at one sample, ``nlp_gn``: (J, y, a) -> H.
+
+    ``H = 2 s_t J_tau^T W J_tau`` for the squared torques plus ``s_e phi''(P) dP dP^T`` for the
+    smoothed |power| ``phi(P) = sqrt(P^2 + eps^2)``, ``P = tau . qd`` (the convex outer function's
+    curvature, the inner functions' dropped), with the shares ``s_t``, ``s_e``, the weights W and
+    eps from ``a``. Positive semi-definite; exact where the torques are affine in l. It needs the
+    Jacobian only: no second derivatives of the dynamics.
+
+    Returns:
+        A ``casadi.Function`` named ``nlp_gn``: ``J`` (:data:`N_Y` x :data:`N_D`, from
+            :func:`jacobian`), ``y`` (:data:`N_Y`) and ``a`` (:data:`N_A`) -> ``H``
+            (:data:`N_D` x :data:`N_D`, dense, against the entries :data:`DIRS` of l).
+    """
     J, y, a = ca.SX.sym("J", N_Y, N_D), ca.SX.sym("y", N_Y), ca.SX.sym("a", N_A)
     Jt, Jv = J[Y["tau"] : Y["tau"] + 12, :], J[Y["qd"] : Y["qd"] + 12, :]
     tau, qd = y[Y["tau"] : Y["tau"] + 12], y[Y["qd"] : Y["qd"] + 12]
@@ -143,9 +173,21 @@ def gauss_newton() -> ca.Function:
 def constants(
     gravity: object, rotation: np.ndarray, weights: tuple[float, ...], cost: str, smoothing: float
 ) -> np.ndarray:
-    """The numbers ``a`` (:data:`A_LAYOUT`) of a problem: ``gravity`` a magnitude or a vector in the
-    sole frame (m/s^2), ``rotation`` the torso's axes in the ground frame, the weights, the cost's
-    kind (``"torque"`` or ``"energy"``) and the energy's smoothing (W)."""
+    """The kernel's numbers ``a`` of a problem (:data:`A_LAYOUT`).
+
+    Args:
+        gravity: Its magnitude (m/s^2, along the sole frame's -z) or its vector in the stance
+            sole's frame (3 numbers, m/s^2: a slope).
+        rotation: The upright torso's axes in the ground frame, (3, 3) (or 9 numbers, row-major).
+        weights: The 12 cost weights, in the joint order of :data:`~naoopt.models.JOINT_NAMES`.
+        cost: ``"torque"`` (the weighted squared torques) or ``"energy"`` (the smoothed |power|);
+            any other value is taken as ``"energy"``.
+        smoothing: The energy's smoothing eps (W).
+
+    Returns:
+        ``a``, shape (:data:`N_A`,) = (27,): gravity (3), the rotation column-major (9), the
+            weights (12), the torque share, the energy share (1 and 0, or 0 and 1) and the smoothing.
+    """
     g = np.array([0.0, 0.0, -float(gravity)]) if np.ndim(gravity) == 0 else np.asarray(gravity, dtype=float)  # type: ignore[arg-type]
     shares = (1.0, 0.0) if cost == "torque" else (0.0, 1.0)
     R = np.asarray(rotation, dtype=float).reshape(3, 3)

@@ -1,9 +1,8 @@
-"""The problem: a problem file's ``[optimise]`` settings, the torso and swing splines, the
-samples' constraint rows, the Builder (a problem's numbers), the NLP's layout and its functions.
+"""The problem: a problem file's ``[optimise]`` settings, the torso and swing splines, the samples'
+constraint rows, the Builder (a problem's numbers), the NLP's layout and its functions.
 
-Data flows :mod:`~.settings` -> :mod:`~.torso`, :mod:`~.swing` -> :mod:`~.samples` ->
-:mod:`~.builder` -> :mod:`~.layout` -> :mod:`~.functions` (the NLP's values and derivatives on a
-layout, from the kernel's).
+Data flows :mod:`~.settings` -> :mod:`~.torso`, :mod:`~.swing` -> :mod:`~.samples` -> :mod:`~.builder`
+-> :mod:`~.layout` -> :mod:`~.functions` (the NLP's values and derivatives, from the kernel's).
 """
 
 from __future__ import annotations

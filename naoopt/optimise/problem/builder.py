@@ -1,22 +1,8 @@
-"""Minimum-torque torso trajectory under ZMP limits: the problem's numbers (the Builder).
+"""Minimum-torque torso trajectory under ZMP limits: the problem's numbers (the :class:`Builder`).
 
-Decision variables: the torso's (hip midpoint's) x, y, z as cubic Hermite splines over one step,
-a value and a slope per knot and axis. The second step is the first mirrored (x advanced by one
-step length, y negated), and the last knot of a step is the first knot mirrored, so the gait is
-periodic by construction: the state at the end of a step is the mirrored state at its start,
-advanced by one step, and the torso's velocity has no kink at the support change. The feet keep
-the problem file's trajectories, or (``feet = "free"``) the swing sole's path is a variable too
-(:mod:`~naoopt.optimise.problem.swing`).
-
-Through the symbolic IK and the recursive dynamics, at every sample of the cycle: cost = the
-integral of the weighted squared joint torques (or of |tau . qd|, smoothed), subject to the ZMP
-inside the active support polygon with a margin, joint position, speed and torque limits, the
-IK's reach, a knee-bend margin, a positive vertical ground reaction, the hip height range and the
-free swing foot's clearance (:mod:`~naoopt.optimise.problem.samples`). The Builder computes the numbers
-of a problem: the affine map from the variables to every sample's local state
-(:meth:`Builder.kernel_basis`), the kernel's constants, the constraint rows and their bounds; the
-NLP itself is the model's kernel mapped over the samples (:mod:`~naoopt.optimise.problem.layout`), solved
-by :mod:`~naoopt.optimise.solvers.rounds`.
+The Builder turns a problem into the numbers of its NLP: the affine map from the variables to every
+sample's local state, the kernel's constants, the constraint rows and their bounds. The NLP itself
+is the model's kernel mapped over the samples (:mod:`~naoopt.optimise.problem.layout`).
 """
 
 from __future__ import annotations
@@ -32,6 +18,8 @@ from ...gait import EPS, Problem, analyse, double_support, halfplanes, support_p
 from ...models import Robot
 from ..kernel import sources as library
 from ..kernel import symbolic as kernel
+from ..kernel.handle import Kernel
+from ..kernel.sources import kernel_of
 from ..kernel.symbolic import N_L
 from .layout import Layout, data, graph, layout
 from .samples import Rows, path_rows, rows
@@ -41,7 +29,40 @@ from .torso import torso_spline
 
 
 class Builder:
-    """The NLP of a problem: variables, cost, constraints with their names and bounds."""
+    """The NLP of a problem: variables, cost, constraints with their names and bounds.
+
+    The variables are the torso's Hermite parameters (:class:`~naoopt.optimise.TorsoSpline`),
+    then with ``feet = "free"`` the swing sole's (:class:`~naoopt.optimise.SwingSpline`), then with
+    the double-support split the other sole's wrench at each double-support sample (6 each: force
+    N, moment N m about its origin). The cost and the rows at every sample of the cycle come from
+    the kernel (:mod:`~naoopt.optimise.kernel`) and :func:`~naoopt.optimise.problem.samples.rows`;
+    the hip height and clearance rows are :attr:`path_rows`.
+
+    Args:
+        problem: The problem (gait, feet, samples, support polygon, contact, ground and its
+            ``[optimise]`` table).
+        robot: The model (default: the problem's, :func:`naoopt.models.load`).
+        settings: The ``[optimise]`` settings (default: the problem's table read with
+            :meth:`~naoopt.optimise.Settings.from_table`).
+
+    Attributes:
+        problem: The problem.
+        robot: The model.
+        settings: The settings.
+        spline: The torso's :class:`~naoopt.optimise.TorsoSpline`.
+        swing: The free swing's :class:`~naoopt.optimise.SwingSpline` (None with fixed feet).
+        t: The sample times over the cycle (s), ``problem.samples`` of them.
+        dt: The time between samples (s).
+        split: Whether the double support is split (``contact.double_support = "split"``).
+        cones: Each sole's contact wrench cone rows (``"l_sole"``, ``"r_sole"``).
+        n_motion: The torso's and the free swing's parameters (the variables before the wrenches).
+        wrench_index: Each double-support sample's index among them (its wrench's place in the
+            variables), by (step, sample of the step).
+
+    Raises:
+        InputError: The problem's model is not one :func:`naoopt.models.load` reads, or its
+            ``[optimise]`` table is invalid (:meth:`~naoopt.optimise.Settings.from_table`).
+    """
 
     def __init__(self, problem: Problem, robot: Robot | None = None, settings: Settings | None = None) -> None:
         self.problem = problem
@@ -81,9 +102,18 @@ class Builder:
         return self.n_motion + 6 * len(self.wrench_index)
 
     def start(self, torso: np.ndarray | None = None) -> np.ndarray:
-        """The start point: the Hermite fit of the paper's torso (or the given ``torso``
-        parameters) and swing splines, and the double-support split of that start gait
-        (:func:`naoopt.gait.double_support.split`)."""
+        """The start point: the Hermite fit of the paper's torso and swing splines, and the
+        double-support split of that start gait (:func:`naoopt.gait.double_support.split`).
+
+        Args:
+            torso: The torso's parameters to start from (``spline.n_params``; default: the fit of
+                the paper's torso splines, :meth:`~naoopt.optimise.TorsoSpline.fit`).
+
+        Returns:
+            Every variable, shape (:attr:`n_params`,): the torso's (m, m/s); with free feet the
+                swing's fit (m, m/s); with the split, the other sole's wrench at each double-support
+                sample as the start gait splits it (N, N m; 0 where the split is undefined).
+        """
         p0 = self.spline.fit(self.problem.gait) if torso is None else np.asarray(torso, dtype=float)
         if self.swing is not None:
             p0 = np.concatenate([p0, self.swing.fit(self.problem.gait)])
@@ -99,20 +129,46 @@ class Builder:
         return np.concatenate([p0, w0.ravel()])
 
     def is_double(self, step: int, i: int) -> bool:
-        """Whether sample ``i`` of ``step`` is in double support."""
+        """Whether a sample of a step is in double support.
+
+        Args:
+            step: 0 (right stance) or 1 (left stance).
+            i: The sample's index among the step's (:meth:`step_times`).
+
+        Returns:
+            True while the swing sole still rests (before lift-off t2).
+        """
         return bool(self.polygons(step)[2][i][2])
 
     def other_sole(self, step: int, i: int) -> np.ndarray:
-        """The other sole's origin in the stance sole's frame at sample ``i`` of ``step`` (m)."""
+        """The other sole's origin in the stance sole's frame at a sample of a step.
+
+        Args:
+            step: 0 (right stance) or 1 (left stance).
+            i: The sample's index among the step's.
+
+        Returns:
+            The position (m), shape (3,).
+        """
         return self.polygons(step)[2][i][1 - step] - self.polygons(step)[2][i][step]
 
     def kernel_basis(self, step: int) -> tuple[sps.csr_matrix, np.ndarray]:
-        """(B, c): the kernel's local state (:data:`~naoopt.optimise.kernel.L_LAYOUT`, in the stance
-        sole's frame) of every sample of ``step``, ``B p + c`` stacked by sample: the torso's
-        position, velocity and acceleration, the swing sole's (the problem's numbers, or with free
-        feet its x and z from the variables), the other sole's wrench (the variables of a
-        double-support sample, else zero). B is sparse: its size grows with the samples squared
-        (the wrench variables are per sample), its nonzeros linearly."""
+        """The kernel's local states of every sample of a step as an affine map of the variables.
+
+        The local state (:data:`~naoopt.optimise.kernel.L_LAYOUT`, in the stance sole's frame) is the
+        torso's position, velocity and acceleration, the swing sole's (the problem's numbers, or with
+        free feet its x and z from the variables), and the other sole's wrench (the variables of a
+        double-support sample, else zero). Computed once per step.
+
+        Args:
+            step: 0 (right stance) or 1 (left stance).
+
+        Returns:
+            ``(B, c)``, ``B p + c`` the local states stacked by sample (SI units): B sparse CSR of shape
+                (:data:`~naoopt.optimise.kernel.N_L` n, :attr:`n_params`) for the step's n samples (its
+                size grows with the samples squared, the wrench variables being per sample, its
+                nonzeros linearly), c of shape (N_L n,).
+        """
         if step in self._basis_cache:
             return self._basis_cache[step]
         ts = self.step_times(step)
@@ -146,9 +202,17 @@ class Builder:
         return self._basis_cache[step]
 
     def feet_states(self, step: int) -> np.ndarray:
-        """The problem's soles at every sample of ``step``: (n, 2, 9), the right then the left sole's
-        position, velocity and acceleration in the ground frame (m, m/s, m/s^2), as
-        :func:`naoopt.gait.world_trajectories` lays them out (numpy: the gait's splines)."""
+        """The problem's soles at every sample of a step (numpy, from the gait's splines).
+
+        Args:
+            step: 0 (right stance: the right sole at (0, -w, 0), the left swinging from -L to L) or
+                1 (left stance at (L, w, 0), the right swinging from 0 to 2 L).
+
+        Returns:
+            An array of shape (n, 2, 9): for each of the step's n samples, the right then the left sole's
+                position, velocity and acceleration in the ground frame (m, m/s, m/s^2), as
+                :func:`naoopt.gait.world_trajectories` lays them out.
+        """
         if step not in self._feet_cache:
             g = self.problem.gait
             sp = g.splines()
@@ -176,8 +240,28 @@ class Builder:
             self._feet_cache[step] = np.stack([right, left], 1)
         return self._feet_cache[step]
 
+    def kernel(self, evaluator: str = "compiled") -> Kernel:
+        """The functions a solver evaluates for this problem: its model's kernel.
+
+        Args:
+            evaluator: ``"compiled"`` (default) or ``"casadi"``.
+
+        Returns:
+            The :class:`~naoopt.optimise.kernel.handle.Kernel` of the problem's model.
+
+        Raises:
+            InputError: An unknown evaluator.
+            CompilerError: The compiled evaluator, and compiling the kernel failed.
+        """
+        return kernel_of(self.robot, evaluator)
+
     def kernel_constants(self) -> np.ndarray:
-        """The kernel's numbers ``a`` of this problem (:func:`~naoopt.optimise.kernel.constants`)."""
+        """The kernel's numbers ``a`` of this problem (:func:`~naoopt.optimise.kernel.constants`).
+
+        Returns:
+            ``a``, shape (:data:`~naoopt.optimise.kernel.N_A`,): the ground's gravity and torso
+                rotation, the settings' weights, cost and energy smoothing.
+        """
         g = self.problem.ground
         s = self.settings
         return kernel.constants(g.gravity(), g.torso_rotation, s.weights, s.cost, s.energy_smoothing)
@@ -188,15 +272,40 @@ class Builder:
         return layout(self)
 
     def layout_for(self, keep: np.ndarray | None) -> Layout:
-        """The structure of the NLP holding the rows ``keep`` (a working set; None: all)."""
+        """The structure of the NLP holding some of its rows.
+
+        Args:
+            keep: The rows held, indices into :meth:`bounds` (a working set); None: all (:attr:`layout`).
+
+        Returns:
+            The :class:`~naoopt.optimise.problem.layout.Layout`.
+        """
         return self.layout if keep is None else layout(self, keep)
 
     def data(self, lay: Layout | None = None) -> np.ndarray:
-        """The NLP's numbers in ``lay`` (default :attr:`layout`): its parameter vector."""
+        """The NLP's numbers in a layout: the parameter vector its solver takes.
+
+        Args:
+            lay: The layout (default: :attr:`layout`, every row).
+
+        Returns:
+            The parameter vector, shape (``lay.n_p``,) (:func:`~naoopt.optimise.problem.layout.data`).
+
+        Raises:
+            InputError: The problem's numbers do not fit the layout (other variables, or nonzeros
+                outside its patterns).
+        """
         return data(self, lay or self.layout)
 
     def rows(self, step: int) -> Rows:
-        """The constraint rows of ``step`` (numbers; computed once)."""
+        """The constraint rows of a step (numbers; computed once).
+
+        Args:
+            step: 0 (right stance) or 1 (left stance).
+
+        Returns:
+            The step's :class:`~naoopt.optimise.problem.samples.Rows`.
+        """
         if step not in self._rows:
             self._rows[step] = rows(self, step)
         return self._rows[step]
@@ -207,8 +316,12 @@ class Builder:
         return path_rows(self)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray, list[tuple[str, float]]]:
-        """(lbg, ubg, labels) of every constraint row: step 0's, step 1's, the path's; the label of
-        a row is (kind, time)."""
+        """The bounds and names of every constraint row: step 0's, step 1's, then the path's.
+
+        Returns:
+            ``(lbg, ubg, labels)``: the lower and upper bounds (``-inf``, ``inf`` for none; the rows' own
+                units), and each row's label (kind, time (s)).
+        """
         R0, R1 = self.rows(0), self.rows(1)
         _, _, lo, up, path_labels = self.path_rows
         return (
@@ -218,17 +331,36 @@ class Builder:
         )
 
     def build(self) -> tuple[dict[str, ca.MX], np.ndarray, np.ndarray, list[tuple[str, float]]]:
-        """(nlp, lbg, ubg, labels): the NLP of CasADi expressions with this problem's numbers as
-        constants and the kernel evaluated by CasADi (:func:`~naoopt.optimise.problem.layout.graph`)."""
+        """The NLP as CasADi expressions, with this problem's numbers as constants.
+
+        The kernel is evaluated by CasADi's virtual machine
+        (:func:`~naoopt.optimise.problem.layout.graph` on :attr:`layout`, every row).
+
+        Returns:
+            ``(nlp, lbg, ubg, labels)``: ``nlp`` the dict of ``casadi.MX`` ``x`` (:attr:`n_params`),
+                ``f`` (the cost) and ``g`` (every row), as ``casadi.nlpsol`` takes it; the rows' bounds
+                and labels as :meth:`bounds`.
+        """
         x = ca.MX.sym("x", self.n_params)
         k = library.symbolic(self.robot)
         f, g = graph(self.layout, (k["nlp_y0"], k["nlp_y1"]), x, ca.DM(self.data()))
         lbg, ubg, labels = self.bounds()
         return {"x": x, "f": f, "g": g}, lbg, ubg, labels
 
-    def polygons(self, step: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
-        """Edge normals and offsets (A zmp <= b) of the support polygon at each sample of ``step``
-        (the feet are fixed, so these are numbers; computed once per step)."""
+    def polygons(self, step: int) -> tuple[list[np.ndarray], list[np.ndarray], list[np.ndarray]]:
+        """The support polygon at each sample of a step, as half-planes (computed once per step).
+
+        The feet are fixed, so these are numbers; samples with the same polygon share its arrays.
+
+        Args:
+            step: 0 (right stance) or 1 (left stance).
+
+        Returns:
+            ``(A, b, feet)``, one entry per sample: A the edges' unit outward normals, shape (k, 2), and
+                b their offsets (m), shape (k,), with ``A zmp <= b`` inside (the stance sole's frame:
+                :func:`naoopt.gait.halfplanes`); feet the right and the left sole's positions (m, world)
+                and whether the sample is in double support.
+        """
         if step not in self._polygon_cache:
             g = self.problem.gait
             soles = self.feet_states(step)[:, :, 0:3]  # right, left
@@ -253,5 +385,12 @@ class Builder:
         return self._polygon_cache[step]
 
     def step_times(self, step: int) -> np.ndarray:
-        """The sample times (s) of ``step`` (0: right stance, 1: left stance)."""
+        """The sample times of a step.
+
+        Args:
+            step: 0 (right stance: the cycle's first half) or 1 (left stance: its second).
+
+        Returns:
+            The cycle times (s) of the step's samples.
+        """
         return self.t[(self.t >= self.problem.gait.step_time - 1e-12) == bool(step)]

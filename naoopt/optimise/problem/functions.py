@@ -1,17 +1,8 @@
 """The NLP's derivatives from the compiled kernel (the default ``compiled`` evaluator).
 
-At every sample the rows and the cost depend on the variables only through the local state
-``l = B_i x + c_i`` (:mod:`~naoopt.optimise.problem.layout`), so IPOPT's gradient and constraint Jacobian
-are assembled exactly from the kernel's per-sample Jacobian dy/dl (:mod:`~naoopt.optimise.kernel`,
-compiled C: :mod:`~naoopt.optimise.kernel.sources`) by the chain rule,
-
-    grad f = dt sum_i B_i^T dy_i[cost]/dl,   J_g = S blockdiag(dy_i/dl) B,
-
-and its Hessian of the Lagrangian is the cost's Gauss-Newton part, ``H = lambda_f dt sum_i B_i^T
-G_i B_i`` (:func:`~naoopt.optimise.kernel.gauss_newton`), positive semi-definite, without the
-constraints' curvature: no second derivatives of the dynamics are evaluated or compiled. Measured
-on the committed problems it converges in as few or fewer iterations than the exact Hessian (its
-inertia needs no correction), to the same optimum (the KKT conditions do not involve H).
+The gradient and the constraint Jacobian by the chain rule from the kernel's per-sample Jacobian,
+and the cost's Gauss-Newton Hessian, for IPOPT (:func:`derivatives`) and the SQP
+(:func:`step_function`); the formulas are on the documentation's optimisation page.
 """
 
 from __future__ import annotations
@@ -26,7 +17,12 @@ from .layout import Layout, directions, local_states
 
 
 def code_hash() -> str:
-    """The hash of the package's Python code (sweep workers are checked against the client's)."""
+    """The hash of the package's Python code (sweep workers are checked against the client's).
+
+    Returns:
+        The SHA-256 (hexadecimal) of every ``.py`` file below ``naoopt/``, in sorted order, as
+            bytes (docstrings and comments included).
+    """
     h = hashlib.sha256()
     for path in sorted(Path(__file__).parents[2].rglob("*.py")):  # naoopt/
         h.update(path.read_bytes())
@@ -36,13 +32,13 @@ def code_hash() -> str:
 def _blocks(M: ca.MX, n: int) -> ca.MX:
     """The block diagonal of the n dense blocks of N_D columns side by side in ``M``: the same
     nonzeros in the same (column-major) order, so a new pattern on them and no copy (n slices and
-    a concatenation cost 2.7x per doubling of the samples, measured)."""
+    a concatenation grew faster than the samples: see the benchmarks page)."""
     return ca.MX(ca.diagcat(*[ca.Sparsity.dense(M.shape[0], N_D)] * n), ca.vec(M))
 
 
 def _assemble(lay: Layout, fns: dict[str, ca.Function], x: ca.MX, P: ca.MX) -> tuple[ca.MX, ...]:
     """(f, grad f, g, J_g, H) of layout ``lay`` as expressions of (x, P), the kernel's Jacobian
-    evaluated once per sample (see the module docstring; H without lambda_f)."""
+    evaluated once per sample (:func:`derivatives`' formulas; H without lambda_f)."""
     parts = lay.split(P)
     dt = parts["dt"]
     f, grad, g, jac, hess = 0, 0, [], [], 0
@@ -51,8 +47,8 @@ def _assemble(lay: Layout, fns: dict[str, ca.Function], x: ca.MX, P: ca.MX) -> t
         L = local_states(lay, parts, x, s)
         A = ca.repmat(parts["a"], 1, n)
         Bd = directions(lay, parts, s)
-        # the kernel's Jacobian, serially: CasADi's thread map measured slower here at every size
-        # (100 samples: 4.4-5.3 ms a step against 2.8; 400: 14-17 ms against 11.3)
+        # the kernel's Jacobian, serially: CasADi's thread map was slower here at every size
+        # (see the benchmarks page)
         y, J = fns[f"nlp_j{s}"].map(n)(L, A)
         f = f + dt * ca.sum2(y[y.shape[0] - 1, :])
         dc = J[J.shape[0] - 1, :]  # the cost's row of the Jacobian
@@ -68,8 +64,24 @@ def _assemble(lay: Layout, fns: dict[str, ca.Function], x: ca.MX, P: ca.MX) -> t
 
 
 def derivatives(lay: Layout, fns: dict[str, ca.Function], n_g: int) -> dict[str, ca.Function]:
-    """IPOPT's ``grad_f``, ``jac_g`` and ``hess_lag`` for layout ``lay`` from the kernel's compiled
-    functions ``fns`` (:func:`naoopt.optimise.kernel.sources.functions`), for ``n_g`` constraint rows."""
+    """IPOPT's derivative functions of a layout's NLP from the kernel's compiled functions.
+
+    ``grad f = dt sum_i B_i^T dy_i[cost]/dl``, ``J_g = S blockdiag(dy_i/dl) B`` (the path rows' A
+    appended) and the Hessian of the Lagrangian ``lambda_f dt sum_i B_i^T G_i B_i`` with the
+    Gauss-Newton blocks G_i (:func:`~naoopt.optimise.kernel.gauss_newton`): positive semi-definite,
+    without the constraints' curvature.
+
+    Args:
+        lay: The NLP's layout.
+        fns: The kernel's functions by name (``nlp_j0``, ``nlp_j1``, ``nlp_gn``:
+            :func:`naoopt.optimise.kernel.sources.functions`).
+        n_g: The NLP's constraint rows (the size of ``lam_g``).
+
+    Returns:
+        The options ``grad_f``, ``jac_g`` and ``hess_lag`` of ``casadi.nlpsol``: functions of
+            (x, p) -> (f, grad f), (x, p) -> (g, J_g) and (x, p, lam_f, lam_g) -> the upper triangle
+            of the Hessian.
+    """
     x, P = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", lay.n_p)
     lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", n_g)
     f, grad, g, jac, hess = _assemble(lay, fns, x, P)
@@ -83,8 +95,17 @@ def derivatives(lay: Layout, fns: dict[str, ca.Function], n_g: int) -> dict[str,
 
 
 def step_function(lay: Layout, fns: dict[str, ca.Function]) -> tuple[ca.Function, ca.Sparsity, ca.Sparsity]:
-    """(x, p) -> (f, grad f, g, nonzeros of J_g, nonzeros of the upper Gauss-Newton Hessian) in one
-    call (the SQP's iteration, :mod:`~naoopt.optimise.solvers.sqp`), with the patterns of J_g and of H."""
+    """Everything an SQP iteration evaluates, in one call (:mod:`~naoopt.optimise.solvers.sqp`).
+
+    Args:
+        lay: The NLP's layout.
+        fns: The kernel's compiled functions by name (``nlp_j0``, ``nlp_j1``, ``nlp_gn``).
+
+    Returns:
+        ``(fn, J_sparsity, H_sparsity)``: ``fn`` the ``casadi.Function`` (x, p) -> (f, grad f, g, the
+            nonzeros of J_g, the nonzeros of the upper triangle of the Gauss-Newton Hessian H, without
+            a multiplier), and the patterns of J_g and of H.
+    """
     x, P = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", lay.n_p)
     f, grad, g, jac, hess = _assemble(lay, fns, x, P)
     fn = ca.Function("sqp_step", [x, P], [f, grad, g, jac.nz[:], hess.nz[:]], ["x", "p"], ["f", "grad", "g", "J", "H"])

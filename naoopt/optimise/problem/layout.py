@@ -1,15 +1,8 @@
 """The NLP's structure and its numbers: what one solver serves, and what a problem fills in.
 
-The NLP of :mod:`~naoopt.optimise.problem.builder`'s Builder is, at every sample i of step s,
-
-    l_i = B_i x + c_i,   y_i = kernel_s(l_i, a),   g_i = S_i y_i - o_i,   f = dt sum_i y_i[cost],
-
-plus the linear path rows ``A x + c``. The sparsity patterns of B, S and A, the sample counts and
-the number of variables are the :class:`Layout`: a solver built for a layout takes every problem
-with that layout, its numbers (B, c, a, S, o, A, c, dt: :func:`data`) passed as the NLP's
-parameter vector. Changing the step length, the step time (with the phases in proportion), the
-weights, the limits, the torso's start state or the ground keeps the layout; the sample count,
-the knots, the feet's kind or the double-support phase's samples change it.
+A :class:`Layout` holds the sparsity patterns, sample counts and variables a solver is built for;
+:func:`data` turns a problem's numbers into that solver's parameter vector, and :func:`graph`
+builds the NLP's objective and rows on a layout (the documentation's optimisation page).
 """
 
 from __future__ import annotations
@@ -56,20 +49,37 @@ def _linear(sp: ca.Sparsity) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Layout:
-    """The structure of an NLP (see the module docstring); built by :func:`layout`."""
+    """The structure of an NLP; built by :func:`layout`.
+
+    At every sample i of step s, ``l_i = B_i x + c_i``, ``y_i = kernel_s(l_i, a)``,
+    ``g_i = S_i y_i - o_i`` and ``f = dt sum_i y_i[cost]``, plus the linear path rows ``A x + cA``.
+    The layout is the patterns of B, S and A, the sample counts and the number of variables: a
+    solver built for it takes every problem with that layout, its numbers passed as the NLP's
+    parameter vector (:func:`data`).
+
+    Attributes:
+        n_x: The variables.
+        samples: The samples of step 0 and of step 1.
+        basis: The patterns of each step's B (:data:`~naoopt.optimise.kernel.N_L` samples x n_x:
+            :meth:`~naoopt.optimise.problem.builder.Builder.kernel_basis`).
+        rows: The patterns of each step's S for the rows held (rows x :data:`N_Y` samples).
+        path: The pattern of the path rows' A for the rows held (rows x n_x).
+        keep: The rows of the whole problem this NLP holds (indices into step 0's, step 1's and
+            the path's rows in turn: :meth:`~naoopt.optimise.problem.builder.Builder.bounds`; the
+            working set).
+    """
 
     n_x: int
     samples: tuple[int, int]
     basis: tuple[ca.Sparsity, ca.Sparsity]
     rows: tuple[ca.Sparsity, ca.Sparsity]
     path: ca.Sparsity
-    #: The rows of the whole problem this NLP holds (indices into step 0's, step 1's and the
-    #: path's rows in turn: :meth:`~naoopt.optimise.problem.builder.Builder.bounds`; the working set).
     keep: tuple[int, ...]
 
     @property
     def sizes(self) -> list[tuple[str, int]]:
-        """The parameter vector's parts: (name, size), in order."""
+        """The parameter vector's parts: (name, size), in order (``B0``, ``c0``, ``S0``, ``o0``, the
+        same of step 1, ``a``, ``A``, ``cA``, ``dt``; B, S and A by their nonzeros)."""
         out: list[tuple[str, int]] = []
         for s in (0, 1):
             n = self.samples[s]
@@ -89,7 +99,11 @@ class Layout:
         return {name: int(k) for (name, _), k in zip(self.sizes, starts)}
 
     def key(self) -> tuple[object, ...]:
-        """A hashable identity: two problems with equal keys share a solver (computed once)."""
+        """A hashable identity: two problems with equal keys share a solver (computed once).
+
+        Returns:
+            (n_x, samples, rows held, a SHA-256 of the rows held and of the patterns).
+        """
         return self._key
 
     @cached_property
@@ -102,7 +116,15 @@ class Layout:
         return (self.n_x, self.samples, len(self.keep), h.hexdigest())
 
     def split(self, P: ca.MX | ca.DM) -> dict[str, ca.MX | ca.DM]:
-        """The parameter vector's parts by name; B, S and A as matrices with their patterns."""
+        """The parameter vector's parts by name.
+
+        Args:
+            P: The parameter vector (``casadi.MX`` or ``casadi.DM``, :attr:`n_p` entries).
+
+        Returns:
+            The parts of :attr:`sizes` by name: ``B0``, ``B1``, ``S0``, ``S1`` and ``A`` as sparse
+                matrices with the layout's patterns, the others as column vectors.
+        """
         parts = {name: P[self.offsets[name] : self.offsets[name] + n] for name, n in self.sizes}
         for s in (0, 1):
             parts[f"B{s}"] = _with(self.basis[s], parts[f"B{s}"])
@@ -113,13 +135,25 @@ class Layout:
 
 class Built:
     """What is built once per key (a layout's solver, its row check, its SQP step) and kept for
-    the process: the last ``size`` used."""
+    the process: the last ``size`` used.
+
+    Args:
+        size: How many items are kept (the least recently used is dropped beyond it).
+    """
 
     def __init__(self, size: int = 16) -> None:
         self.size, self._items = size, OrderedDict()  # type: ignore[var-annotated]
 
     def get(self, key: tuple[object, ...], build: Callable[[], T]) -> T:
-        """The item of ``key``, built by ``build()`` the first time."""
+        """The item of a key, built the first time.
+
+        Args:
+            key: The item's key (hashable).
+            build: Builds the item (called without arguments, only when the key is new).
+
+        Returns:
+            The item.
+        """
         if key in self._items:
             self._items.move_to_end(key)
         else:
@@ -136,7 +170,16 @@ def _with(sp: ca.Sparsity, nz: ca.MX | ca.DM) -> ca.MX | ca.DM:
 
 
 def blocks(builder: object, keep: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``keep`` (indices into all rows; None: all) split into step 0's, step 1's and the path's own indices."""
+    """Row indices of the whole problem split into step 0's, step 1's and the path's own.
+
+    Args:
+        builder: The problem's :class:`~naoopt.optimise.problem.builder.Builder`.
+        keep: Indices into all its rows (:meth:`~naoopt.optimise.problem.builder.Builder.bounds`);
+            None: all.
+
+    Returns:
+        Three integer arrays: the indices among step 0's rows, step 1's rows and the path rows.
+    """
     b = builder
     n0, n1 = (b.rows(s).S.shape[0] for s in (0, 1))  # type: ignore[attr-defined]
     n2 = b.path_rows[0].shape[0]  # type: ignore[attr-defined]
@@ -145,8 +188,15 @@ def blocks(builder: object, keep: np.ndarray | None) -> tuple[np.ndarray, np.nda
 
 
 def layout(builder: object, keep: np.ndarray | None = None) -> Layout:
-    """The layout of ``builder``'s NLP (:class:`~naoopt.optimise.problem.builder.Builder`) holding the rows
-    ``keep`` (indices into all its rows; default all)."""
+    """The layout of a problem's NLP holding some of its rows.
+
+    Args:
+        builder: The problem's :class:`~naoopt.optimise.problem.builder.Builder`.
+        keep: The rows held, indices into all its rows (default: all).
+
+    Returns:
+        The :class:`Layout`.
+    """
     b = builder
     k0, k1, k2 = blocks(b, keep)
     basis = tuple(_pattern(b.kernel_basis(s)[0]) for s in (0, 1))  # type: ignore[attr-defined]
@@ -199,8 +249,19 @@ def _nonzeros(sp: ca.Sparsity, M: object, what: str) -> np.ndarray:
 
 
 def data(builder: object, lay: Layout) -> np.ndarray:
-    """The parameter vector of ``builder``'s numbers in layout ``lay`` (raises
-    :class:`~naoopt.errors.InputError` where they do not fit it)."""
+    """A problem's numbers as the parameter vector of a layout's solver.
+
+    Args:
+        builder: The problem's :class:`~naoopt.optimise.problem.builder.Builder`.
+        lay: The layout (its rows held are taken from the problem's).
+
+    Returns:
+        The parameter vector, shape (``lay.n_p``,), in the order of :attr:`Layout.sizes`.
+
+    Raises:
+        InputError: The numbers do not fit the layout: another number of variables, a matrix of
+            another shape, or nonzeros outside its patterns (the layout changed: build a new solver).
+    """
     b = builder
     if b.n_params != lay.n_x:  # type: ignore[attr-defined]
         raise InputError("problem", f"{lay.n_x} variables (the solver's layout)", str(b.n_params))  # type: ignore[attr-defined]
@@ -239,10 +300,17 @@ _SUBSETS = Built(64)
 
 
 def subset(full: Layout, lay: Layout) -> np.ndarray | None:
-    """``idx`` with ``data(b, lay) == where(idx >= 0, data(b, full)[idx], 0)`` for every builder
-    ``b`` whose numbers fit ``full`` (a layout holding every row): a working set's numbers are a
-    gather of the whole problem's (computed once per pair); None where ``lay`` is not a part of
-    ``full`` (other samples, variables or patterns)."""
+    """Where a working set's numbers are in the whole problem's: a gather, computed once per pair.
+
+    Args:
+        full: A layout holding every row.
+        lay: A layout of the same problem holding some rows.
+
+    Returns:
+        ``idx`` (read-only integers, ``lay.n_p``) with ``data(b, lay) == where(idx >= 0,
+            data(b, full)[idx], 0)`` for every builder ``b`` whose numbers fit ``full``; None where
+            ``lay`` is not a part of ``full`` (other samples, variables or patterns).
+    """
     return _SUBSETS.get((full.key(), lay.key()), lambda: _subset(full, lay))
 
 
@@ -281,20 +349,50 @@ def _subset(full: Layout, lay: Layout) -> np.ndarray | None:
 
 
 def local_states(lay: Layout, parts: dict, x: ca.MX, step: int) -> ca.MX:
-    """The local states of every sample of ``step`` (N_L x n)."""
+    """The local states of every sample of a step, as expressions of the variables.
+
+    Args:
+        lay: The layout.
+        parts: The parameter vector's parts (:meth:`Layout.split`).
+        x: The variables (``casadi.MX``, ``lay.n_x``).
+        step: 0 or 1.
+
+    Returns:
+        ``B x + c`` as a matrix of :data:`~naoopt.optimise.kernel.N_L` x the step's samples.
+    """
     return ca.reshape(ca.mtimes(parts[f"B{step}"], x) + parts[f"c{step}"], N_L, lay.samples[step])
 
 
 def directions(lay: Layout, parts: dict, step: int) -> ca.MX:
-    """The rows of B against which the kernel's Jacobian is taken (:data:`~naoopt.optimise.kernel.DIRS`)."""
+    """The rows of a step's B against which the kernel's Jacobian is taken.
+
+    Args:
+        lay: The layout.
+        parts: The parameter vector's parts (:meth:`Layout.split`).
+        step: 0 or 1.
+
+    Returns:
+        B's rows of the entries :data:`~naoopt.optimise.kernel.DIRS` of each sample's local state,
+            sample by sample (:data:`~naoopt.optimise.kernel.N_D` samples x ``lay.n_x``).
+    """
     n = lay.samples[step]
     idx = [N_L * i + d for i in range(n) for d in DIRS]
     return parts[f"B{step}"][idx, :]
 
 
 def graph(lay: Layout, sample: tuple[ca.Function, ca.Function], x: ca.MX, P: ca.MX | ca.DM) -> tuple[ca.MX, ca.MX]:
-    """(f, g): the NLP's objective and constraint rows (step 0's, step 1's, the path's) with the
-    per-sample function ``sample[s]`` (the kernel: compiled or CasADi's)."""
+    """The NLP's objective and constraint rows on a layout, as expressions.
+
+    Args:
+        lay: The layout.
+        sample: The per-sample function of each step (the kernel's ``nlp_y0``, ``nlp_y1``:
+            compiled or CasADi's), mapped over the step's samples.
+        x: The variables (``casadi.MX``, ``lay.n_x``).
+        P: The parameter vector (``casadi.MX`` for a solver's parameter, or ``casadi.DM`` numbers).
+
+    Returns:
+        ``(f, g)``: the cost ``dt sum_i y_i[cost]`` and the rows held (step 0's, step 1's, the path's).
+    """
     parts = lay.split(P)
     f, g = 0, []
     for s in (0, 1):

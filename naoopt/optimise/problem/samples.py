@@ -1,11 +1,7 @@
-"""What the optimiser sees at one sample: the per-sample outputs y and the constraint rows on them.
+"""What the optimiser sees at one sample: the kernel's outputs y and the constraint rows on them.
 
-At every sample the NLP depends on its variables only through the local state ``l``
-(:mod:`~naoopt.optimise.kernel`: the torso's and the swing sole's position, velocity and
-acceleration, the other sole's wrench), affine in the variables (``l = B_i p + c_i``). The
-kernel returns y (:data:`Y_LAYOUT`); every constraint row is a linear map of y,
-``g_i = S_i y_i - c_i`` (the support polygons are numbers, because the feet are fixed in double
-support). The NLP (:mod:`~naoopt.optimise.problem.layout`) is assembled from these pieces.
+Every row of a sample is a linear map of its y, ``g_i = S_i y_i - o_i`` (:func:`rows`); the hip
+height and the swing's clearance are linear in the variables (:func:`path_rows`).
 """
 
 from __future__ import annotations
@@ -33,7 +29,19 @@ _PICK = {name: _selection(name) for name, _ in Y_LAYOUT}
 
 @dataclass(frozen=True)
 class Rows:
-    """The constraint rows of one step: ``g = S vec(Y) - offset`` with ``lower <= g <= upper``."""
+    """The constraint rows of one step: ``g = S vec(Y) - offset`` with ``lower <= g <= upper``.
+
+    ``vec(Y)`` stacks the kernel's outputs y (:data:`N_Y` each) of the step's samples in turn.
+
+    Attributes:
+        S: The rows' map, sparse (rows x :data:`N_Y` samples), block diagonal by sample, without
+            explicit zeros.
+        offset: Subtracted from ``S vec(Y)``, one per row (the support polygon's edge offsets, m;
+            zero elsewhere).
+        lower: The rows' lower bounds (``-inf`` for none), in the rows' own units.
+        upper: Their upper bounds (``inf`` for none).
+        labels: (kind, time (s)) of each row, e.g. ``("torque limit LKneePitch", 0.12)``.
+    """
 
     S: sps.csr_matrix  # rows x (N_Y samples), block diagonal, no explicit zeros
     offset: np.ndarray
@@ -43,7 +51,23 @@ class Rows:
 
 
 def rows(builder: object, step: int) -> Rows:
-    """The constraint rows of every sample of ``step`` (see the module docstring)."""
+    """The constraint rows of every sample of a step, in sample order.
+
+    At each sample: the ZMP inside the support polygon by ``zmp_margin`` (one row per edge), the
+    joint limits (the knees' lower limit raised to the problem's ``knee_margin``), the speed
+    limits held ``velocity_margin`` below the finite ones, the torque limits, the legs' reach
+    (>= 0) and the vertical reaction (>= ``min_vertical_reaction``); at a double-support sample of
+    the split, the contact wrench cones of both soles and the two rows of the load-transfer
+    funnel (:func:`naoopt.gait.double_support.share_bounds`).
+
+    Args:
+        builder: The problem's :class:`~naoopt.optimise.problem.builder.Builder` (its settings,
+            model, support polygons, cones and samples are read).
+        step: 0 (right stance) or 1 (left stance).
+
+    Returns:
+        The step's :class:`Rows`.
+    """
     b = builder
     s, r, pr = b.settings, b.robot, b.problem  # type: ignore[attr-defined]
     lower, upper = r.lower.copy(), r.upper.copy()
@@ -145,9 +169,19 @@ PATH_FACTOR = 10
 def path_rows(
     builder: object,
 ) -> tuple[sps.csr_matrix, np.ndarray, np.ndarray, np.ndarray, list[tuple[str, float]]]:
-    """(A, c, lower, upper, labels): ``lower <= A p + c <= upper`` for the hip height range and,
-    with free feet, the swing sole's clearance, on a grid ``PATH_FACTOR`` times the samples (A
-    sparse: the rows touch a few knots each)."""
+    """The linear path rows: the hip height range and, with free feet, the swing sole's clearance.
+
+    Held on a grid :data:`PATH_FACTOR` times finer than the samples (the clearance only within the
+    ``clearance_window`` of each swing).
+
+    Args:
+        builder: The problem's :class:`~naoopt.optimise.problem.builder.Builder`.
+
+    Returns:
+        ``(A, c, lower, upper, labels)`` with ``lower <= A p + c <= upper`` (m): A sparse CSR (rows x
+            the Builder's ``n_params``: each row touches a few knots), c, lower and upper one per row,
+            labels (kind, time (s)) per row (``"hip height"``, ``"foot clearance"``).
+    """
     b = builder
     s, g = b.settings, b.problem.gait  # type: ignore[attr-defined]
     n_p = b.n_params  # type: ignore[attr-defined]

@@ -9,6 +9,8 @@ import numpy as np
 from ...errors import InputError
 from ...models import JOINT_NAMES, Robot
 
+#: The ``[optimise]`` keys and their defaults (:class:`Settings`; the per-joint tables empty: the
+#: model's limits and weights of 1).
 OPTIONS = {
     "cost": "torque",
     "weights": {},
@@ -36,7 +38,39 @@ STARTS = ("paper", "preview")
 
 @dataclass(frozen=True)
 class Settings:
-    """The ``[optimise]`` table of a problem file (defaults in :data:`OPTIONS`)."""
+    """The ``[optimise]`` table of a problem file, checked (defaults in :data:`OPTIONS`).
+
+    Read from a table with :meth:`from_table`, which also folds in the model's limits; the
+    per-joint tuples are in the order of :data:`~naoopt.models.JOINT_NAMES`.
+
+    Attributes:
+        cost: ``"torque"`` (the integral of the weighted squared joint torques, N^2 m^2 s) or
+            ``"energy"`` (the integral of the smoothed |tau . qd|, J).
+        weights: The 12 weights of the squared torques.
+        zmp_margin: How far the ZMP stays inside the support polygon (m).
+        torque_limits: The 12 torque limits (N m): the model's, or a table's tighter ones
+            (``inf`` where there is none).
+        min_vertical_reaction: The least vertical ground reaction (N).
+        interior_knots: The torso's Hermite knots per step besides its ends (>= 2: t2 and t3 are
+            always knots; :func:`~naoopt.optimise.problem.torso.torso_spline`).
+        tol: IPOPT's convergence tolerance; the rows are checked to ``max(1e-6, 10 tol)``.
+        max_iter: Iterations at most of a solver's round.
+        jit: Let CasADi compile IPOPT's NLP graph.
+        energy_smoothing: The energy cost's eps in ``sqrt(P^2 + eps^2)`` (W).
+        velocity_limits: The 12 joint speed limits (rad/s): the model's, or a table's tighter ones.
+        velocity_margin: The fraction below their limits at which the speeds are held on the
+            solver's samples (0 <= m < 0.5).
+        hip_height: ``(lo, hi)``: the hip midpoint's height above the stance sole (m), or None.
+        feet: ``"fixed"`` (the problem file's swing trajectories) or ``"free"`` (the swing sole's
+            forward and vertical paths are variables: :mod:`~naoopt.optimise.problem.swing`).
+        foot_clearance: With free feet, the swing sole's least height above the ground (m)
+            within ``clearance_window``.
+        clearance_window: ``(a, b)``: the fractions of the swing (from lift-off t2 to touch-down)
+            between which ``foot_clearance`` holds, 0 < a < b < 1.
+        swing_knots: The free swing's interior knots (>= 1).
+        start: Where the solve starts: ``"paper"`` (the Hermite fit of the paper's torso splines)
+            or ``"preview"`` (the fit of the preview gait's hips): :data:`STARTS`.
+    """
 
     cost: str = "torque"
     weights: tuple[float, ...] = (1.0,) * 12
@@ -69,7 +103,21 @@ class Settings:
         sample. ``feet = "fixed"`` (the problem file's swing trajectories) or ``"free"`` (the swing
         sole's forward and vertical paths are variables too, with ``swing_knots`` interior knots,
         at least ``foot_clearance`` m above the ground between the ``clearance_window`` fractions of
-        the swing)."""
+        the swing).
+
+        Args:
+            table: The problem file's ``[optimise]`` table (a key left out keeps its default).
+            robot: The model, whose torque and speed limits (``effort``, ``velocity``; none where
+                NaN) bound the tables'.
+
+        Returns:
+            The settings.
+
+        Raises:
+            InputError: An unknown key, or a value out of its range (named ``optimise.<key>``, or
+                ``optimise.<key>.<joint>`` for a per-joint table's entry): e.g. a joint that is not a
+                NAOqi leg joint name, a negative weight or limit, a speed limit of 0 rad/s.
+        """
         for key in table:
             if key not in OPTIONS:
                 raise InputError(f"optimise.{key}", "one of " + ", ".join(OPTIONS), "an unknown key")

@@ -1,13 +1,5 @@
-"""The optimiser's free feet: the swing sole's forward and vertical paths as cubic Hermite pieces.
-
-Over a step, the swing sole rests at x = -L (relative to the stance sole), z = 0 until lift-off
-at t2; it then follows a cubic Hermite spline in x and z through ``K`` interior knots (a value
-and a slope per knot and axis: the variables) to touch-down at x = +L, z = 0 at T_step, with zero
-velocity at lift-off and touch-down (so the joint velocities have no jump when the foot becomes
-the stance foot); its sole stays level, as every gait here keeps it. The second step mirrors the
-first (the same x and z paths for the other foot), as the torso does. The parameters follow the
-torso's in the optimiser's vector: ``p[offset + 4 k + 2 a]`` (value) and ``+ 1`` (slope) for
-interior knot k, axis a (0: x, 1: z).
+"""The optimiser's free feet (``feet = "free"``): the swing sole's forward and vertical paths as
+cubic Hermite pieces from lift-off to touch-down, the second step mirroring the first.
 """
 
 from __future__ import annotations
@@ -28,7 +20,15 @@ def _hermite(s: ca.SX, h: float, a: tuple[ca.SX, ca.SX], b: tuple[ca.SX, ca.SX])
 
 @dataclass(frozen=True)
 class SwingSpline:
-    """The swing sole's path over [t2, T_step] (see the module docstring).
+    """The swing sole's path over [t2, T_step], relative to the stance sole.
+
+    Over a step the swing sole rests at x = -L, z = 0 until lift-off at t2; it then follows cubic
+    Hermite pieces in x and z through the interior knots to touch-down at x = +L, z = 0 at T_step,
+    with zero velocity at lift-off and touch-down (so the joint velocities do not jump when the
+    foot becomes the stance foot); its sole stays level. The second step mirrors the first (the
+    same x and z paths for the other foot). The parameters follow the torso's in the optimiser's
+    vector: ``p[offset + 4 k + 2 a]`` (value, m) and ``p[offset + 4 k + 2 a + 1]`` (slope, m/s) for
+    interior knot k (from 0) and axis a (0: x, 1: z). Built by :func:`swing_spline`.
 
     Attributes:
         knots: Step times (s) from lift-off t2 to touch-down T_step, interior knots between.
@@ -57,7 +57,16 @@ class SwingSpline:
         return [(p[i], p[i + 1]), (p[i + 2], p[i + 3])]
 
     def step_path(self, tau: ca.SX, p: ca.SX) -> ca.SX:
-        """(x, z) of the swing sole at step time ``tau`` (resting before lift-off)."""
+        """The swing sole's x and z at a step time, as CasADi expressions (at rest before lift-off).
+
+        Args:
+            tau: The step time (s), symbolic (``casadi.SX``).
+            p: The optimiser's whole vector (``casadi.SX``: this spline's parameters from
+                :attr:`offset`).
+
+        Returns:
+            ``(x, z)`` (m), shape (2,): x relative to the stance sole, z above the ground.
+        """
         out = ca.vertcat(-self.step_length, 0.0)
         for k in range(len(self.knots) - 2, -1, -1):
             t0, t1 = self.knots[k], self.knots[k + 1]
@@ -68,14 +77,32 @@ class SwingSpline:
         return ca.if_else(tau >= self.knots[0] - EPS, out, ca.vertcat(-self.step_length, 0.0))
 
     def path(self, t: ca.SX, p: ca.SX) -> ca.SX:
-        """(x, z) of the swing sole relative to the stance sole at cycle time ``t`` (both steps)."""
+        """The swing sole's x and z relative to the stance sole at a cycle time (both steps).
+
+        Args:
+            t: The cycle time (s), symbolic (``casadi.SX``), in [0, 2 T_step).
+            p: The optimiser's whole vector (``casadi.SX``).
+
+        Returns:
+            ``(x, z)`` (m), shape (2,), as :meth:`step_path` within the current step.
+        """
         T = self.step_time
         return ca.if_else(t < T, self.step_path(t, p), self.step_path(t - T, p))
 
     def basis(self, ts: np.ndarray, n_params: int) -> tuple[np.ndarray, np.ndarray]:
-        """(B, c): B p + c = (x, z, x', z', x'', z'') of the swing at each cycle time of ``ts``,
-        stacked (6 N x ``n_params``: the whole optimiser's vector, zeros outside this spline's).
-        Closed form (numpy), as :meth:`path` builds it."""
+        """The swing as an affine map of the optimiser's vector at given times (numpy, closed form).
+
+        As :meth:`path` builds it.
+
+        Args:
+            ts: Cycle times (s), N of them.
+            n_params: The length of the optimiser's whole vector (B's columns; zeros outside this
+                spline's parameters).
+
+        Returns:
+            ``(B, c)``, ``B p + c`` = at each time (x, z, x', z', x'', z'') of the swing sole (m, m/s,
+                m/s^2), stacked: B of shape (6 N, ``n_params``), c of shape (6 N,).
+        """
         ts = np.asarray(ts, dtype=float).ravel()
         kn, L, T = np.array(self.knots), self.step_length, self.step_time
         K = len(kn) - 1
@@ -105,7 +132,14 @@ class SwingSpline:
         return B.reshape(6 * n, n_params), c.reshape(6 * n)
 
     def fit(self, gait: GaitParameters) -> np.ndarray:
-        """Parameters taking the gait's swing splines' values and slopes at the interior knots."""
+        """Parameters taking the gait's swing splines' values and slopes at the interior knots.
+
+        Args:
+            gait: The gait whose swing splines ``x_f`` and ``z_f`` (Eqs. 1-2) are taken.
+
+        Returns:
+            This spline's parameters, shape (:attr:`n_params`,) (to follow the torso's).
+        """
         sp = gait.splines()
         p = []
         for t in self.knots[1:-1]:
@@ -116,8 +150,19 @@ class SwingSpline:
 
 
 def swing_spline(gait: GaitParameters, interior: int, offset: int) -> SwingSpline:
-    """``interior`` knots spread evenly over the swing, the one nearest the apex time t3 moved onto
-    it, between lift-off t2 and touch-down T_step."""
+    """The free swing's spline of a gait.
+
+    ``interior`` knots spread evenly over the swing, the one nearest the apex time t3 moved onto
+    it, between lift-off t2 and touch-down T_step.
+
+    Args:
+        gait: The gait (its t2, t3, step time and step length).
+        interior: The interior knots (``[optimise] swing_knots``, >= 1).
+        offset: Where its parameters start in the optimiser's vector (after the torso's).
+
+    Returns:
+        The :class:`SwingSpline`.
+    """
     mids = list(np.linspace(gait.t2, gait.step_time, interior + 2)[1:-1])
     mids = [float(m) for m in mids]
     mids[int(np.argmin(np.abs(np.array(mids) - gait.t3)))] = gait.t3

@@ -14,9 +14,17 @@ from .settings import Settings
 
 
 def hermite(u: np.ndarray, h: np.ndarray) -> np.ndarray:
-    """The cubic Hermite basis on pieces of length ``h`` at the fractions ``u``: (derivative 0-2,
-    basis, time), the bases weighting the start value, start slope, end value and end slope, the
-    derivatives with respect to time (the slopes' bases carry the factor h)."""
+    """The cubic Hermite basis and its time derivatives at fractions of pieces.
+
+    Args:
+        u: The fraction of its piece at each time, shape (n,), 0 at the piece's start, 1 at its end.
+        h: The length (s) of each time's piece, shape (n,) (or one number for all).
+
+    Returns:
+        An array of shape (3, 4, n): derivative 0-2 with respect to time (1, 1/s, 1/s^2), basis (weighting
+            the start value, start slope, end value and end slope; the slopes' bases carry the factor
+            h), time.
+    """
     return np.stack(
         [
             [2 * u**3 - 3 * u**2 + 1, h * (u**3 - 2 * u**2 + u), -2 * u**3 + 3 * u**2, h * (u**3 - u**2)],
@@ -28,10 +36,17 @@ def hermite(u: np.ndarray, h: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class TorsoSpline:
-    """Cubic Hermite torso over one step, mirrored into the next (see the module docstring).
+    """Cubic Hermite torso (the hip midpoint) over one step, mirrored into the next.
 
     Parameters ``p``: for knots 0..K-1 (the last knot is the first mirrored) and axes x, y, z, a
-    value (m) and a slope (m/s): ``p[6 k + 2 a]`` and ``p[6 k + 2 a + 1]``.
+    value (m) and a slope (m/s): ``p[6 k + 2 a]`` and ``p[6 k + 2 a + 1]``. The second step is the
+    first with x advanced by the step length and y negated, so the gait is periodic by
+    construction; built by :func:`torso_spline`.
+
+    Attributes:
+        knots: Step times (s) from 0 to T_step, the breakpoints t2 and t3 among them.
+        step_length: L (m): the mirrored last knot and the second step advance x by it.
+        step_time: T_step (s).
     """
 
     knots: tuple[float, ...]
@@ -51,7 +66,16 @@ class TorsoSpline:
         return [(x + self.step_length, vx), (-y, -vy), (z, vz)]
 
     def step0(self, tau: ca.SX, p: ca.SX) -> ca.SX:
-        """The hip midpoint in step 0's frame (the right sole at the origin) at step time ``tau``."""
+        """The hip midpoint during step 0 at a step time, as CasADi expressions.
+
+        Args:
+            tau: The step time (s), symbolic (``casadi.SX``), in [0, T_step].
+            p: The parameters (``casadi.SX``, :attr:`n_params`).
+
+        Returns:
+            x, y, z (m), shape (3,), in the world frame of step 0 (the right sole, the stance
+                sole, at (0, -w, 0)).
+        """
         out = None
         for k in range(len(self.knots) - 2, -1, -1):
             t0, t1 = self.knots[k], self.knots[k + 1]
@@ -65,7 +89,15 @@ class TorsoSpline:
         return out
 
     def hips(self, t: ca.SX, p: ca.SX) -> ca.SX:
-        """The hip midpoint in the world at cycle time ``t`` (step 1 mirrored from step 0)."""
+        """The hip midpoint in the world at a cycle time (step 1 mirrored from step 0).
+
+        Args:
+            t: The cycle time (s), symbolic (``casadi.SX``), in [0, 2 T_step).
+            p: The parameters (``casadi.SX``, :attr:`n_params`).
+
+        Returns:
+            x, y, z (m), shape (3,), in the world frame (the right sole at (0, -w, 0) in step 0).
+        """
         T = self.step_time
         first = self.step0(t, p)
         second = self.step0(t - T, p)
@@ -73,9 +105,19 @@ class TorsoSpline:
         return ca.if_else(t < T, first, mirrored)
 
     def basis(self, ts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(B, c) with B p + c = (hips, hips', hips'') at each time of ``ts``, stacked (9 N): the torso
-        is affine in p (the mirrored last knot adds the step length). Closed form (numpy): the
-        Hermite basis polynomials and their derivatives, as :meth:`hips` builds them."""
+        """The torso as an affine map of the parameters at given times (numpy, closed form).
+
+        The torso is affine in p (the mirrored last knot adds the step length): the Hermite basis
+        polynomials and their derivatives, as :meth:`hips` builds them.
+
+        Args:
+            ts: Cycle times (s), N of them.
+
+        Returns:
+            ``(B, c)``, ``B p + c`` = at each time the hip midpoint's position (m), velocity (m/s) and
+                acceleration (m/s^2), x, y, z each, stacked: B of shape (9 N, :attr:`n_params`), c of
+                shape (9 N,).
+        """
         ts = np.asarray(ts, dtype=float).ravel()
         K, T, L = len(self.knots) - 1, self.step_time, self.step_length
         kn = np.array(self.knots)
@@ -109,8 +151,17 @@ class TorsoSpline:
         return B.reshape(9 * n, self.n_params), c.reshape(9 * n)
 
     def fit(self, gait: GaitParameters) -> np.ndarray:
-        """Parameters reproducing the gait's torso splines at the knots (their values, and the
-        mean of the left and right slopes: where the paper's pieces kink, the Hermite cannot)."""
+        """Parameters reproducing the gait's torso splines at the knots.
+
+        Their values, and the mean of the left and right slopes: where the paper's pieces kink
+        (Eqs. 3-5), the Hermite cannot.
+
+        Args:
+            gait: The gait whose torso splines ``x_t``, ``y_t``, ``z_t`` are fitted.
+
+        Returns:
+            The parameters, shape (:attr:`n_params`,).
+        """
         sp = gait.splines()
         p = []
         for t in self.knots[:-1]:
@@ -122,9 +173,18 @@ class TorsoSpline:
         return np.array(p)
 
     def fit_samples(self, t: np.ndarray, hips: np.ndarray) -> np.ndarray:
-        """Parameters of the least-squares fit (over the positions, m) to hip midpoints ``hips``
-        ((n, 3), world) sampled at the cycle times ``t``: the mirrored second step fits the
-        samples of both steps at once."""
+        """Parameters of the least-squares fit to sampled hip midpoints (the preview gait's start).
+
+        The fit is over the positions (m); the mirrored second step fits the samples of both steps
+        at once.
+
+        Args:
+            t: Cycle times (s), shape (n,).
+            hips: The hip midpoint at each time (m, world frame), shape (n, 3).
+
+        Returns:
+            The parameters, shape (:attr:`n_params`,).
+        """
         B, c = self.basis(np.asarray(t, dtype=float))
         rows = np.concatenate([9 * i + np.arange(3) for i in range(len(t))])
         target = np.asarray(hips, dtype=float).ravel() - c[rows]
@@ -132,7 +192,18 @@ class TorsoSpline:
 
 
 def torso_spline(problem: Problem, settings: Settings) -> TorsoSpline:
-    """Knots at the gait's breakpoints 0, t2, t3, T_step, with ``interior_knots`` in all."""
+    """The torso spline of a problem: knots at the gait's breakpoints 0, t2, t3 and T_step.
+
+    With ``interior_knots`` in all between 0 and T_step: t2, t3 and, beyond two, the rest spread
+    evenly between t3 and T_step.
+
+    Args:
+        problem: The problem (its gait's t2, t3, step time and step length).
+        settings: The ``[optimise]`` settings (``interior_knots``).
+
+    Returns:
+        The :class:`TorsoSpline`.
+    """
     g = problem.gait
     base = [0.0, g.t2, g.t3, g.step_time]
     extra = max(0, settings.interior_knots - 2)

@@ -1,4 +1,4 @@
-"""The outcome of a solve: the :class:`~.result.Result` and its dense re-check (:mod:`~.verify`)."""
+"""The outcome of a solve: the :class:`~.result.Result` and its dense re-check (:mod:`~.verification`)."""
 
 from __future__ import annotations
 

@@ -20,12 +20,34 @@ VERIFY_FACTOR = 10
 def verify(
     problem: Problem, settings: Settings, result: Result, robot: Robot, factor: int = VERIFY_FACTOR
 ) -> dict[str, object]:
-    """The optimised gait re-evaluated at ``factor`` times the solver's sample count: the ZMP margin,
-    torque, joint, speed and knee limits, reach, vertical reaction, hip height and (free feet) the
-    swing's clearance between the solver's samples.
+    """The optimised gait re-evaluated at ``factor`` times the solver's sample count.
 
-    ``speed_violations`` lists every joint whose dense |qd| exceeds its limit (by more than 1e-9
-    rad/s), with the times: such a result is a failed one (:func:`dense_failures`)."""
+    The ZMP margin, torque, joint, speed and knee limits, reach, vertical reaction, hip height and
+    (free feet) the swing's clearance between the solver's samples, through
+    :func:`naoopt.gait.analyse`. ``speed_violations`` lists every joint whose dense |qd| exceeds its
+    limit (by more than 1e-9 rad/s), with the times: such a result is a failed one
+    (:func:`dense_failures`).
+
+    Args:
+        problem: The problem solved.
+        settings: The ``[optimise]`` settings it was solved with (weights, limits, margins, feet).
+        result: The :class:`~naoopt.optimise.Result` (its torso spline, parameters and swing).
+        robot: The model.
+        factor: How many times the problem's samples are taken (default :data:`VERIFY_FACTOR`).
+
+    Returns:
+        ``samples``; ``samples_out_of_reach`` and ``min_reach`` (m; the ZMP, limit, reaction and
+            speed figures leave out the samples where a leg is out of reach); ``min_zmp_margin``,
+            ``required_zmp_margin`` (m), ``samples_below_margin``, ``samples_outside_polygon``; the
+            largest excess over the torque limits (N m), the joint limits and the knee margin
+            (rad): ``max_torque_excess``, ``max_joint_limit_excess``, ``max_knee_margin_excess``
+            (negative within them); ``min_vertical_reaction`` (N); ``max_speed_excess`` (rad/s)
+            and ``max_speed_ratio`` (|qd| over its limit); ``speed_violations`` (per joint over its
+            limit: ``constraint``, ``samples``, ``from_t``, ``to_t`` (s), ``max_by`` (rad/s), the
+            first 20 ``times``); ``hip_height``: ``min``, ``max`` (m) and ``max_excess`` over the
+            range (None without one); ``min_foot_clearance`` and ``required_foot_clearance`` (m;
+            None with fixed feet). A figure without a sample to take it from is None.
+    """
     n = factor * problem.samples
     swing = getattr(result, "swing", None)
     hips = (result.spline.hips, result.params)
@@ -101,8 +123,20 @@ def verify(
 
 
 def dense_failures(check: dict[str, object], cycle_time: float) -> list[dict[str, object]]:
-    """What the dense re-check (:func:`verify`) finds that fails a result: a leg out of reach
-    between the solver's samples, and every joint speed over its limit (joint and times named)."""
+    """What the dense re-check (:func:`verify`) finds that fails a result.
+
+    A leg out of reach between the solver's samples, and every joint speed over its limit (joint
+    and times named).
+
+    Args:
+        check: The figures of :func:`verify`.
+        cycle_time: The gait's cycle time (s): the span reported for the reach.
+
+    Returns:
+        One record per failure: ``constraint`` (the speed limit's marked ``(dense re-check)``),
+            ``samples``, ``from_t``, ``to_t`` (s) and ``max_by`` (m for the reach, rad/s for a speed,
+            whose ``times`` are kept); empty where the result passes.
+    """
     out: list[dict[str, object]] = []
     if check["samples_out_of_reach"]:
         out.append(

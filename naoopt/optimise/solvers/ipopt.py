@@ -1,11 +1,6 @@
-"""IPOPT on a layout's NLP (:mod:`~naoopt.optimise.problem.layout`), built once per layout, model,
-evaluator and options and kept for the process, and the check of every row; the filter that
-keeps IPOPT's iteration lines only (the default log of ``naoopt optimise``).
-
-Evaluators: ``"compiled"`` evaluates the per-sample kernel as compiled C, one library per model
-(:mod:`~naoopt.optimise.kernel.sources`), with the chain-rule derivatives and the Gauss-Newton Hessian of
-:mod:`~naoopt.optimise.problem.functions`; ``"casadi"`` evaluates the same NLP with CasADi's virtual machine
-and its exact AD Hessian (the reference: both reach the same optimum).
+"""IPOPT on a layout's NLP (:mod:`~naoopt.optimise.problem.layout`), built once per layout, kernel
+and options and kept for the process (:func:`solver`); the check of every row (:func:`all_rows`);
+the filter that keeps IPOPT's iteration lines only (the default log of ``naoopt optimise``).
 """
 
 from __future__ import annotations
@@ -18,19 +13,10 @@ from typing import TextIO
 
 import casadi as ca
 
-from ...models import Robot
-from ..kernel import sources as library
+from ..kernel.handle import Kernel
 from ..problem.functions import derivatives
 from ..problem.layout import Built, Layout, graph
 from ..problem.settings import Settings
-
-_SOLVERS = Built()  # one per layout, model, evaluator and options
-
-
-def kernel(robot: Robot, evaluator: str) -> dict[str, ca.Function]:
-    """The model's kernel functions as the evaluator runs them: compiled, or CasADi's."""
-    return library.functions(robot) if evaluator == "compiled" else library.symbolic(robot)
-
 
 #: IPOPT's iteration table (its header and rows): what the log keeps unless verbose.
 _ITERATION = re.compile(r"^\s*(iter\s+objective|\d+[rR]?\s+[-+0-9.eE]+\s)")
@@ -57,8 +43,16 @@ class _IterationLines:
 
 @contextmanager
 def ipopt_log(level: str) -> Iterator[None]:
-    """``"iterations"``: only IPOPT's iteration table reaches stdout (no banner, no statistics);
-    ``"verbose"`` or ``"quiet"``: as IPOPT prints it (nothing when quiet)."""
+    """Filter IPOPT's log on stdout while the block runs.
+
+    Args:
+        level: ``"iterations"``: only IPOPT's iteration table reaches stdout (no banner, no
+            statistics); ``"verbose"`` or ``"quiet"``: as IPOPT prints it (nothing when the solver
+            was built quiet).
+
+    Yields:
+        Nothing (stdout is filtered until the block ends, and restored then).
+    """
     if level != "iterations":
         yield
         return
@@ -85,26 +79,38 @@ WARM = {
 
 def solver(
     lay: Layout,
-    robot: Robot,
+    kernel: Kernel,
     settings: Settings,
-    evaluator: str = "compiled",
     quiet: bool = False,
     jit: bool = False,
     expand: bool = False,
     options: dict[str, object] | None = None,
 ) -> ca.Function:
-    """The IPOPT solver of layout ``lay`` (built, or the one built before for the same layout,
-    model, evaluator and options). Its parameter ``p`` takes :meth:`Builder.data`."""
+    """The IPOPT solver of a layout's NLP (built, or the one built before for the same layout,
+    kernel and options).
+
+    Args:
+        lay: The NLP's layout (:meth:`Builder.layout_for`).
+        kernel: The functions it evaluates (:meth:`Builder.kernel`): compiled, with the chain-rule
+            derivatives and the Gauss-Newton Hessian, or CasADi's, with its exact Hessian.
+        settings: The ``[optimise]`` settings (IPOPT's ``tol`` and ``max_iter``).
+        quiet: No IPOPT output (``print_level`` 0; else 5).
+        jit: Let CasADi compile the NLP's graph (impractical: minutes).
+        expand: Expand the graph into one SX graph (the ``casadi`` evaluator only).
+        options: More IPOPT options (e.g. :data:`WARM` for a warm start), over the defaults.
+
+    Returns:
+        A ``casadi.Function`` (``nlpsol``) whose parameter ``p`` takes :meth:`Builder.data`.
+    """
     extra = dict(options or {})
-    key = (lay.key(), robot.parameter_hash, evaluator, quiet, jit, expand, settings.tol, settings.max_iter,
-           repr(sorted(extra.items())))  # fmt: skip
-    return _SOLVERS.get(key, lambda: _build_solver(lay, robot, settings, evaluator, quiet, jit, expand, extra))
+    key = (lay.key(), kernel.key, quiet, jit, expand, settings.tol, settings.max_iter, repr(sorted(extra.items())))
+    return _SOLVERS.get(key, lambda: _build_solver(lay, kernel, settings, quiet, jit, expand, extra))
 
 
-def _build_solver(lay: Layout, robot: Robot, settings: Settings, evaluator: str, quiet: bool, jit: bool,
+def _build_solver(lay: Layout, kernel: Kernel, settings: Settings, quiet: bool, jit: bool,
                   expand: bool, extra: dict[str, object]) -> ca.Function:  # fmt: skip
     x, P = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", lay.n_p)
-    fns = kernel(robot, evaluator)
+    fns = kernel.functions
     f, g = graph(lay, (fns["nlp_y0"], fns["nlp_y1"]), x, P)
     opts: dict[str, object] = {
         "ipopt": {
@@ -113,8 +119,8 @@ def _build_solver(lay: Layout, robot: Robot, settings: Settings, evaluator: str,
             "print_level": 0 if quiet else 5,
             "sb": "yes",
             "mu_strategy": "adaptive",
-            # the quantities are already O(1) in SI units; IPOPT's gradient-based scaling doubled
-            # the iterations on the paper's problem (29 -> 15 without it, same optimum)
+            # the quantities are already O(1) in SI units; IPOPT's gradient-based scaling took more
+            # iterations to the same optimum (see the benchmarks page)
             "nlp_scaling_method": "none",
             **extra,
         },
@@ -124,7 +130,7 @@ def _build_solver(lay: Layout, robot: Robot, settings: Settings, evaluator: str,
     }
     if jit:
         opts.update({"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O1"], "verbose": False}})
-    if evaluator == "compiled":
+    if kernel.evaluator == "compiled":
         opts.update(derivatives(lay, fns, g.shape[0]))
         opts.update({"calc_lam_p": False, "calc_lam_x": False, "bound_consistency": False, "expand": False})
     return ca.nlpsol("torso", "ipopt", {"x": x, "p": P, "f": f, "g": g}, opts)
@@ -133,12 +139,20 @@ def _build_solver(lay: Layout, robot: Robot, settings: Settings, evaluator: str,
 _ROWS = Built()
 
 
-def all_rows(lay: Layout, robot: Robot, evaluator: str = "compiled") -> ca.Function:
-    """(x, p) -> (f, g): the objective and every row of layout ``lay`` (the working set's check)."""
+def all_rows(lay: Layout, kernel: Kernel) -> ca.Function:
+    """The objective and every row of a layout's NLP (the working set's check).
+
+    Args:
+        lay: The NLP's layout.
+        kernel: The functions it evaluates (:meth:`Builder.kernel`).
+
+    Returns:
+        A ``casadi.Function`` (x, p) -> (f, g), built once per layout and kernel.
+    """
 
     def build() -> ca.Function:
         x, P = ca.MX.sym("x", lay.n_x), ca.MX.sym("p", lay.n_p)
-        fns = kernel(robot, evaluator)
+        fns = kernel.functions
         return ca.Function("rows", [x, P], list(graph(lay, (fns["nlp_y0"], fns["nlp_y1"]), x, P)))
 
-    return _ROWS.get((lay.key(), robot.parameter_hash, evaluator), build)
+    return _ROWS.get((lay.key(), kernel.key), build)

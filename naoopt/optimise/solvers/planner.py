@@ -1,21 +1,6 @@
-"""Re-planning at the step rate: one solver kept, re-solved warm after a change of the gait.
-
-A :class:`Planner` is built once for a problem (its first, cold solve included). ``replan``
-changes the step length, the step time (the lift-off ``t2`` and apex ``t3`` in proportion, so
-that the samples keep their phases) or fixes the torso's start state, and solves again from the
-last solution: its point (the torso's forward knots scaled with the step length, its slopes with
-the step time), its multipliers and its working set of rows (:mod:`~naoopt.optimise.solvers.working_set`),
-with the Gauss-Newton SQP (:mod:`~naoopt.optimise.solvers.sqp`: an active-set method keeps the last
-active set; IPOPT, an interior-point method, walked 20-50 iterations from the same start), IPOPT
-taking over where it does not converge. The NLP's structure does not change, so the layout and
-the compiled functions of the first solve are reused and only their numbers are new.
-Every re-plan's result is checked like a full
-solve's: every row of the full problem on the solver's grid (``Result.grid_violations``), and on
-request the dense re-check between the samples (:meth:`Planner.verify`).
-
-The printed gait (``source = "published"``) fixes the step length and time, so a planner works on
-its gait solved from the constraints (Eqs. A.1-A.2, ``source = "constraints"``; the same gait to
-~1e-4 m).
+"""Re-planning at the step rate: a :class:`Planner` keeps a problem's layout and compiled functions
+and re-solves warm, with the Gauss-Newton SQP, after a change of the step length, the step time or
+the torso's start state (the documentation's optimisation page, "Re-planning").
 """
 
 from __future__ import annotations
@@ -32,15 +17,33 @@ from ...models import Robot
 from ..problem.builder import Builder
 from ..problem.settings import Settings
 from ..result.result import Result
-from .rounds import evaluator_of, solve
+from .rounds import SolveOptions, Start, evaluator_of, solve
 
 
 class Planner:
-    """Built once for ``problem``; :meth:`replan` re-solves after a change (see the module docstring).
+    """Built once for a problem (its first, cold solve included); :meth:`replan` re-solves after a change.
+
+    The printed gait (``source = "published"``) fixes the step length and time, so a planner works
+    on its gait solved from the constraints (Eqs. A.1-A.2, ``source = "constraints"``; the same
+    gait to ~1e-4 m). The NLP's structure does not change with a re-plan, so the layout and the
+    compiled functions of the first solve are reused and only their numbers are new.
+
+    Args:
+        problem: The problem (:class:`naoopt.gait.Problem`).
+        robot: The model (default: the problem's).
+        settings: The ``[optimise]`` settings (default: the problem's table).
+        evaluator: ``"compiled"`` (default) or ``"casadi"`` (IPOPT only).
 
     Attributes:
-        problem: The problem of the last plan.
+        problem: The problem of the last plan (its gait from the constraints).
         result: The last plan's :class:`~naoopt.optimise.Result`.
+        robot: The model.
+        settings: The settings.
+        evaluator: The evaluator.
+
+    Raises:
+        InputError: ``problem`` is not a :class:`naoopt.gait.Problem`, the evaluator is unknown,
+            the settings are invalid, or the first solve does not succeed.
     """
 
     def __init__(
@@ -59,7 +62,7 @@ class Planner:
         self.problem = replace(problem, gait=gait)
         b = Builder(self.problem, self.robot, self.settings)
         self._layouts: dict[object, object] = {}  # the layouts of the plans (one structure)
-        self.result: Result = solve(b, b.start(), self.evaluator, layouts=self._layouts)  # type: ignore[arg-type]
+        self.result: Result = solve(b, b.start(), SolveOptions(evaluator=self.evaluator), layouts=self._layouts)
         if not self.result.success:
             raise InputError("problem", "a problem whose first solve succeeds", self.result.status)
 
@@ -71,15 +74,26 @@ class Planner:
     ) -> Result:
         """Solve again after a change, warm-started from the last plan.
 
+        The last plan's point is the start, its torso's forward knots scaled with the step length
+        and its slopes with the inverse of the step time, with its multipliers and working set;
+        the Gauss-Newton SQP solves, IPOPT taking over where it does not converge. The result is
+        checked like a full solve's: every row of the full problem on the solver's grid.
+
         Args:
-            step_length: The new step length L (m).
-            step_time: The new step time (s); the lift-off and apex times scale with it.
+            step_length: The new step length L (m; default: unchanged).
+            step_time: The new step time (s; default: unchanged); the lift-off t2 and apex t3 scale
+                with it, so that the samples keep their phases.
             start: ``(position, velocity)`` of the hip midpoint at the cycle's start (3 each, m and
                 m/s, in the problem's world frame: the right sole at (0, -w, 0)); the torso's first
-                knot is fixed to it (and so, by the mirrored periodicity, its last).
+                knot is fixed to it (and so, by the mirrored periodicity, its last). Default: free.
 
-        Returns the new plan (also :attr:`result`); ``stats["t_replan"]`` is the whole call's time
-        (s), ``stats["rounds"]`` the working set's rounds.
+        Returns:
+            The new plan (also :attr:`result`); its ``stats.t_replan`` is the whole call's time (s),
+                ``stats.rounds`` the working set's rounds.
+
+        Raises:
+            InputError: ``start`` is not two triples of finite numbers, or the change alters the
+                number of variables.
         """
         t0 = time.perf_counter()
         g = self.problem.gait
@@ -99,8 +113,8 @@ class Planner:
             lbx, ubx = np.full(b.n_params, -np.inf), np.full(b.n_params, np.inf)
             fixed = np.ravel(np.column_stack([pos, vel]))  # x, x', y, y', z, z' (the first knot's order)
             lbx[:6] = ubx[:6] = fixed
-        last = self.result
-        x0 = np.array(last.stats["x"], dtype=float)
+        last = self.result.stats
+        x0 = np.array(last.x, dtype=float)
         if x0.shape != (b.n_params,):
             raise InputError("replan", f"a change that keeps the {x0.size} variables", str(b.n_params))
         # the predictor: the torso's forward knots scale with the step length, every slope with
@@ -112,14 +126,17 @@ class Planner:
             x0[2 * a + 1 : n_t : 6] *= old.step_time / problem.gait.step_time
         if lbx is not None:
             x0[:6] = lbx[:6]
-        warm = {"lam_g": last.stats["lam_g"], "lam_x": last.stats["lam_x"]}
-        r = solve(b, x0, self.evaluator, keep=np.asarray(last.stats["keep"]), warm=warm, lbx=lbx, ubx=ubx,
-                  first="sqp", layouts=self._layouts)  # type: ignore[arg-type]  # fmt: skip
-        r.stats["t_replan"] = time.perf_counter() - t0
+        warm = Start(keep=np.asarray(last.keep), lam_g=last.lam_g, lam_x=last.lam_x, lbx=lbx, ubx=ubx)
+        r = solve(b, x0, SolveOptions(evaluator=self.evaluator, first="sqp"), warm, layouts=self._layouts)
+        r.stats.t_replan = time.perf_counter() - t0
         self.problem, self.result = problem, r
         return r
 
     def verify(self) -> dict[str, object]:
-        """The dense re-check of the last plan (:func:`~naoopt.optimise.result.verification`), as ``naoopt
-        optimise`` makes it (about a second: it is not part of a re-plan's time)."""
+        """The dense re-check of the last plan (:func:`~naoopt.optimise.verify`), as ``naoopt optimise``
+        makes it (not part of a re-plan's time).
+
+        Returns:
+            The re-check's figures (:func:`~naoopt.optimise.verify`).
+        """
         return self.result.verify(self.problem, self.robot, self.settings)

@@ -1,17 +1,6 @@
-"""The SQP's QP (:mod:`~naoopt.optimise.solvers.sqp`):
-
-    min_d  1/2 d^T H d + grad^T d   s.t.  bl <= [I; A] d <= bu,
-
-with H the Gauss-Newton Hessian, positive definite, whose last variables come in independent
-6 x 6 blocks where the double support is split (a sample's wrench meets only its own sample's
-rows and cost). :class:`BlockFactor` factors H with the blocks eliminated first and turns the QP
-into a least-distance problem with the identity Hessian; its rows are built on the columns they
-touch only (the blocks of their samples and the global variables): the blocks no row touches are
-free and leave the QP. It is solved first on a guessed active set (the last multipliers':
-:func:`on_active_set`, one Cholesky of the active rows' Gram matrix, kept where the KKT conditions
-hold), else by DAQP (a dual active-set solver) warm-started with the same multipliers. Without
-the block structure, DAQP takes the QP as it is. DAQP's multipliers: > 0 where an upper bound
-holds, < 0 where a lower one does.
+"""The SQP's QP (:mod:`~naoopt.optimise.solvers.sqp`): ``min 1/2 d^T H d + grad^T d`` under bounds on
+``[I; A] d``, over a block Cholesky of the Gauss-Newton Hessian (:class:`BlockFactor`), first on a
+guessed active set (:func:`on_active_set`), else by DAQP, a dual active-set solver (:func:`solve`).
 """
 
 from __future__ import annotations
@@ -24,11 +13,22 @@ BIG = 1e30  # DAQP's stand-in for an infinite bound
 
 
 class BlockFactor:
-    """H = L L^T for a Hessian whose last variables come in independent 6 x 6 blocks (the split's
-    wrenches: a sample's wrench meets only its own sample's rows and cost), the blocks eliminated
-    first: O(blocks) work, where a dense Cholesky is O(n^3). With it the QP becomes a least-distance
-    problem, ``min 1/2 |z|^2 + v^T z  s.t.  bl <= A L^-T z <= bu``, ``d = L^-T z``, whose identity
-    Hessian DAQP takes at no cost (measured: 0.9 ms of setup at 498 variables against 41 ms)."""
+    """H = L L^T for a Hessian whose last variables come in independent 6 x 6 blocks.
+
+    The blocks are the split's wrenches (a sample's wrench meets only its own sample's rows and
+    cost); they are eliminated first: O(blocks) work, where a dense Cholesky is O(n^3). With it
+    the QP becomes a least-distance problem, ``min 1/2 |z|^2 + v^T z  s.t.  bl <= A L^-T z <= bu``,
+    ``d = L^-T z``, whose identity Hessian DAQP takes at almost no setup (see the benchmarks page).
+    The factor's order puts the blocks' variables first, then the global ones.
+
+    Args:
+        H: The Hessian, positive definite, shape (n, n), the global variables first.
+        n_global: The variables before the blocks (n - n_global must be a multiple of 6).
+
+    Raises:
+        numpy.linalg.LinAlgError: A block or the global variables' Schur complement is not
+            positive definite.
+    """
 
     def __init__(self, H: np.ndarray, n_global: int) -> None:
         n, ng = H.shape[0], n_global
@@ -42,17 +42,33 @@ class BlockFactor:
         self.Lg = np.linalg.cholesky(H[:ng, :ng] - np.einsum("bki,bkj->ij", self.C, self.C))
 
     def forward(self, B: np.ndarray) -> np.ndarray:
-        """L^-1 B for B (n x k), in the factor's order (the blocks' variables, then the global ones)."""
+        """L^-1 B, in the factor's order (the blocks' variables, then the global ones).
+
+        Args:
+            B: A matrix of shape (n, k), in the variables' order (the global ones first).
+
+        Returns:
+            L^-1 B, shape (n, k).
+        """
         ng, nb = self.ng, self.nb
         Yw = np.linalg.solve(self.Lw, B[ng:].reshape(nb, 6, -1))
         Yg = sla.solve_triangular(self.Lg, B[:ng] - np.einsum("bki,bkm->im", self.C, Yw), lower=True)
         return np.vstack([Yw.reshape(nb * 6, -1), Yg])
 
     def rows(self, A: sps.csr_matrix) -> tuple[np.ndarray, np.ndarray] | None:
-        """(M, cols): M = (A L^-T)[:, cols] for constraint rows ``A`` (variables' order) that each
-        touch at most one block, ``cols`` the columns (the factor's order) where M can be nonzero:
-        the blocks the rows touch and the global variables. O(k ng^2) work, where :meth:`forward` on
-        A^T is O(k n). None where a row touches two blocks."""
+        """The constraint rows in the least-distance problem's variables, on the columns they touch.
+
+        O(k ng^2) work, where :meth:`forward` on A^T is O(k n).
+
+        Args:
+            A: k constraint rows, sparse, shape (k, n), in the variables' order, each touching at
+                most one block.
+
+        Returns:
+            ``(M, cols)``: ``M = (A L^-T)[:, cols]``, dense, and ``cols`` the columns (the factor's
+                order) where M can be nonzero: the blocks the rows touch and the global variables;
+                None where a row touches two blocks.
+        """
         ng, nb = self.ng, self.nb
         k = A.shape[0]
         A = A.tocoo()
@@ -80,7 +96,14 @@ class BlockFactor:
         return M, np.concatenate([(6 * touched[:, None] + np.arange(6)).ravel(), nb * 6 + np.arange(ng)])
 
     def back(self, z: np.ndarray) -> np.ndarray:
-        """d = L^-T z, in the variables' own order."""
+        """d = L^-T z, in the variables' own order.
+
+        Args:
+            z: The least-distance problem's point, shape (n,), in the factor's order.
+
+        Returns:
+            d, shape (n,), the global variables first.
+        """
         nb = self.nb
         dg = sla.solve_triangular(self.Lg.T, z[nb * 6 :], lower=False)
         rhs = z[: nb * 6].reshape(nb, 6) - np.einsum("bki,i->bk", self.C, dg)
@@ -91,14 +114,27 @@ class BlockFactor:
 def on_active_set(
     M: np.ndarray, v: np.ndarray, lo: np.ndarray, up: np.ndarray, guess: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray] | None:
-    """The least-distance QP ``min 1/2 |z|^2 + v^T z  s.t.  lo <= M z <= up`` solved on the active
-    set of the multipliers ``guess`` (DAQP's signs: > 0 an upper bound holds, < 0 a lower one):
+    """The least-distance QP ``min 1/2 |z|^2 + v^T z  s.t.  lo <= M z <= up`` on a guessed active set.
+
     ``z = -v - M_W^T lam_W`` with ``(M_W M_W^T) lam_W = -(b_W + M_W v)``, one Cholesky of the
-    active rows' Gram matrix. It is the answer, (z, lam), when its multipliers have the right signs
-    and every other row holds (the KKT conditions of a convex QP); else None. A warm SQP's active set
-    rarely changes between iterations, and this costs |W|^2 n, where DAQP's warm start refactors
-    the active set one row at a time (measured at 400 samples, 186 active rows: 1.1 ms, where DAQP's
-    whole QP took 5.5-6.9 ms)."""
+    active rows' Gram matrix. It is the answer when its multipliers have the right signs and every
+    other row holds (the KKT conditions of a convex QP). A warm SQP's active set rarely changes
+    between iterations, and this costs |W|^2 n, where DAQP's warm start refactors the active set
+    one row at a time (see the benchmarks page).
+
+    Args:
+        M: The rows, dense, shape (m, n).
+        v: The linear term, shape (n,).
+        lo: The rows' lower bounds, shape (m,) (``-BIG`` for none).
+        up: Their upper bounds, shape (m,) (``BIG`` for none).
+        guess: Multipliers whose nonzeros are the active set, in DAQP's signs (> 0: the upper bound
+            holds, < 0: the lower one), shape (m,).
+
+    Returns:
+        ``(z, lam)``, lam the rows' multipliers in DAQP's signs; None where nothing is guessed, a row
+            is held at an infinite bound, the active rows are (nearly) dependent, a multiplier has the
+            wrong sign or another row is violated.
+    """
     W = np.flatnonzero(guess)
     upper = guess[W] > 0
     b = np.where(upper, up[W], lo[W])
@@ -136,14 +172,31 @@ def solve(
     n_global: int,
     guess: bool = True,
 ) -> tuple[np.ndarray, int, dict]:
-    """The QP ``min 1/2 d^T H d + grad^T d  s.t.  bl <= [I; A] d <= bu`` (the first n bounds on d
-    itself; bounds beyond ``BIG`` are none), as a least-distance problem where the Hessian has the
-    split's block structure (``n_global`` variables before the blocks: :class:`BlockFactor`), first
-    on the active set of ``dual`` (:func:`on_active_set`, unless ``guess`` is False), else by DAQP
-    warm-started with ``dual``; without the blocks, by DAQP on the QP as it is.
+    """The QP ``min 1/2 d^T H d + grad^T d  s.t.  bl <= [I; A] d <= bu``.
 
-    Returns (d, DAQP's exit flag (1: solved), info with the multipliers ``lam`` of [I; A]'s rows
-    and DAQP's ``iterations``, 0 where the guessed active set was the answer)."""
+    As a least-distance problem where the Hessian has the split's block structure
+    (:class:`BlockFactor`; its rows built on the columns they touch, the blocks no row touches
+    left out), first on the active set of ``dual`` (:func:`on_active_set`), else by DAQP
+    warm-started with ``dual``; without the blocks (or where their factor fails), by DAQP on the QP
+    as it is.
+
+    Args:
+        H: The Hessian, positive definite, shape (n, n).
+        grad: The gradient, shape (n,).
+        A: The constraint rows, sparse, shape (m, n).
+        bu: The upper bounds of [I; A] d, shape (n + m,): the first n on d itself (``BIG`` and
+            beyond: none).
+        bl: Their lower bounds, likewise (``-BIG`` and below: none).
+        dual: The multipliers of a warm start, shape (n + m,), in DAQP's signs (> 0 where an upper
+            bound holds, < 0 where a lower one does).
+        n_global: The variables before the 6-wide blocks (n: no blocks).
+        guess: Try the active set of ``dual`` first (False: DAQP at once).
+
+    Returns:
+        ``(d, flag, info)``: the step, shape (n,); DAQP's exit flag (1: solved); ``info`` with the
+            multipliers ``lam`` of [I; A]'s rows (DAQP's signs) and DAQP's ``iterations`` (0 where the
+            guessed active set was the answer).
+    """
     import daqp
 
     n = H.shape[0]

@@ -1,16 +1,13 @@
-"""Solving the NLP, from the Hermite fit of the paper's torso splines or (``[optimise] start =
-"preview"``) of the preview-control gait's hips: a working set of rows
-(:mod:`~naoopt.optimise.solvers.working_set`) grown round by round, each round solved by the Gauss-Newton
-SQP (:mod:`~naoopt.optimise.solvers.sqp`, the default) or IPOPT (:mod:`~naoopt.optimise.solvers.ipopt`, where the
-SQP does not converge, with ``method="ipopt"`` and with the ``casadi`` evaluator). A round's
-solver is built once per layout (:class:`~naoopt.optimise.problem.layout.Layout`) and kept for the
-process: a problem with the same layout (other step length, step time, weights, limits, ground)
-reuses it, with its numbers as the NLP's parameters.
+"""Solving the NLP: a working set of rows (:mod:`~naoopt.optimise.solvers.working_set`) grown round
+by round, each round solved by the Gauss-Newton SQP (:mod:`~naoopt.optimise.solvers.sqp`) or IPOPT
+(:mod:`~naoopt.optimise.solvers.ipopt`), whose solvers are built once per layout and kept for the
+process: :func:`optimise` from a problem, :func:`solve` from its Builder and a start.
 """
 
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -21,16 +18,30 @@ from ..problem.builder import Builder
 from ..problem.layout import Layout, subset
 from ..problem.settings import Settings
 from ..result.result import Result
+from ..result.stats import Round, SolveStats
 from . import sqp, working_set
 from .ipopt import WARM, all_rows, ipopt_log, solver
 
+#: How the kernel is evaluated: the compiled C library, or CasADi's virtual machine (IPOPT only).
 EVALUATORS = ("compiled", "casadi")
 #: The first round's method: the Gauss-Newton SQP, or IPOPT.
 METHODS = ("sqp", "ipopt")
 
 
 def evaluator_of(evaluator: str | None, compiled: bool | None) -> str:
-    """The evaluator named, or by the older ``compiled`` flag (True: compiled, False: casadi)."""
+    """The evaluator named, or by the older ``compiled`` flag.
+
+    Args:
+        evaluator: ``"compiled"`` or ``"casadi"``, or None (then by ``compiled``).
+        compiled: The older flag (True: ``"compiled"``, False: ``"casadi"``), or None; given with
+            ``evaluator``, it must agree.
+
+    Returns:
+        ``"compiled"`` or ``"casadi"`` (``"compiled"`` where neither is given).
+
+    Raises:
+        InputError: An unknown evaluator, or a ``compiled`` flag that contradicts it.
+    """
     if evaluator is None:
         return "casadi" if compiled is False else "compiled"
     if evaluator not in EVALUATORS:
@@ -43,14 +54,56 @@ def evaluator_of(evaluator: str | None, compiled: bool | None) -> str:
 
 
 #: The SQP (its QP is dense, rows x variables) runs up to this many variables, IPOPT's sparse KKT
-#: above. Measured on paper_walk_v5: 400 samples (504 variables, most of them the double-support
-#: wrenches) 0.23-0.32 s with the SQP, 2.4 s with IPOPT.
+#: above (the SQP's times against IPOPT's: see the benchmarks page).
 SQP_MAX_VARIABLES = 1000
 #: Rounds of the working set before a solve gives up adding rows.
 MAX_ROUNDS = 8
 #: A row outside the working set joins it when violated by more than this: the dropped rows hold
 #: exactly at the answer (to round-off), so that it is the full problem's optimum.
 GROW = 1e-9
+
+
+@dataclass(frozen=True)
+class SolveOptions:
+    """How :func:`solve` runs its rounds.
+
+    Attributes:
+        evaluator: ``"compiled"`` (the kernel as C) or ``"casadi"`` (CasADi's VM, IPOPT only).
+        log: ``"quiet"``, ``"iterations"`` (the solvers' iteration tables) or ``"verbose"``.
+        first: The first round's method, ``"ipopt"`` or ``"sqp"``; later rounds run the SQP.
+        jit: Let CasADi compile IPOPT's NLP graph.
+        expand: Expand IPOPT's NLP into one SX graph (the ``casadi`` evaluator only).
+        t_build: ``time.perf_counter()`` when the problem's building began (the stats' ``t_build``
+            counts from there; default: from the call).
+    """
+
+    evaluator: str = "compiled"
+    log: str = "quiet"
+    first: str = "ipopt"
+    jit: bool = False
+    expand: bool = False
+    t_build: float | None = None
+
+
+@dataclass(frozen=True)
+class Start:
+    """What a solve starts from besides its point: an earlier solve's working set and multipliers,
+    and bounds on the variables (a re-plan's fixed start state).
+
+    Attributes:
+        keep: The rows to hold first (indices into :meth:`Builder.bounds`; default: the initial
+            working set, :func:`~naoopt.optimise.solvers.working_set.initial`).
+        lam_g: The multipliers of every row (a warm start of the first round).
+        lam_x: The multipliers of the variables' bounds.
+        lbx: Lower bounds of the variables.
+        ubx: Upper bounds of the variables.
+    """
+
+    keep: np.ndarray | None = None
+    lam_g: np.ndarray | None = None
+    lam_x: np.ndarray | None = None
+    lbx: np.ndarray | None = None
+    ubx: np.ndarray | None = None
 
 
 def optimise(
@@ -71,7 +124,7 @@ def optimise(
 
     Args:
         problem: The problem, with its ``[optimise]`` settings.
-        quiet: No IPOPT log.
+        quiet: No solver log (neither IPOPT's nor the SQP's).
         jit: Compile the NLP's graph with CasADi's jit (overrides the file's ``optimise.jit``).
         robot: Override the problem's model.
         expand: Expand the NLP into one SX graph before solving (the ``casadi`` evaluator only).
@@ -79,7 +132,9 @@ def optimise(
         settings: Override the problem's ``[optimise]`` table (e.g. a benchmark's variant).
         preview: With ``[optimise] start = "preview"``, the preview gait to start from (default:
             computed here; the multibody-corrected one where ``[preview] multibody``).
-        evaluator: ``"compiled"`` (default) or ``"casadi"`` (see the module docstring).
+        evaluator: ``"compiled"`` (default: the kernel as C, with the chain-rule derivatives and
+            the Gauss-Newton Hessian) or ``"casadi"`` (CasADi's virtual machine with its exact
+            Hessian, the reference; IPOPT only).
         verbose: IPOPT's whole log (banner, problem sizes, statistics); by default only its
             iteration lines.
         working_set: Solve with a working set of rows (:mod:`~naoopt.optimise.solvers.working_set`);
@@ -87,6 +142,16 @@ def optimise(
         method: ``"sqp"`` (default: the Gauss-Newton SQP, :mod:`~naoopt.optimise.solvers.sqp`, IPOPT taking
             over where it does not converge) or ``"ipopt"`` for the first round; the ``casadi``
             evaluator runs IPOPT.
+
+    Returns:
+        The :class:`~naoopt.optimise.Result` (its ``success`` False where a solver did not
+            converge or a row stays violated on the solver's grid); its ``stats`` a
+            :class:`~naoopt.optimise.result.stats.SolveStats`.
+
+    Raises:
+        InputError: An unknown method or evaluator, an evaluator and ``compiled`` that disagree, or
+            a problem whose model or ``[optimise]`` table is invalid.
+        CompilerError: The compiled evaluator, and compiling the model's kernel failed.
     """
     if method not in METHODS:
         raise InputError("method", " or ".join(repr(m) for m in METHODS), repr(method))
@@ -102,8 +167,8 @@ def optimise(
         torso0 = b.spline.fit_samples(preview.analysis.t, preview.analysis.data["hips"])
     p0 = b.start(torso0)
     log = "quiet" if quiet else "verbose" if verbose else "iterations"
-    return solve(b, p0, ev, log, keep=None if working_set else np.arange(len(b.bounds()[0])),
-                 jit=use_jit, expand=expand, t_build=t_build, first=method)  # fmt: skip
+    options = SolveOptions(evaluator=ev, log=log, first=method, jit=use_jit, expand=expand, t_build=t_build)
+    return solve(b, p0, options, Start(keep=None if working_set else np.arange(len(b.bounds()[0]))))
 
 
 def _layout(
@@ -130,34 +195,40 @@ def _layout(
 def solve(
     b: Builder,
     x0: np.ndarray,
-    evaluator: str = "compiled",
-    log: str = "quiet",
-    keep: np.ndarray | None = None,
-    warm: dict[str, np.ndarray] | None = None,
-    lbx: np.ndarray | None = None,
-    ubx: np.ndarray | None = None,
-    jit: bool = False,
-    expand: bool = False,
-    t_build: float | None = None,
-    first: str = "ipopt",
+    options: SolveOptions = SolveOptions(),
+    start: Start = Start(),
     layouts: dict[object, Layout] | None = None,
 ) -> Result:
-    """Solve ``b``'s NLP from ``x0`` with a working set of rows (``keep``: indices into
-    :meth:`Builder.bounds`' rows; default :func:`~naoopt.optimise.solvers.working_set.initial`), grown
-    until every row holds (see :mod:`~naoopt.optimise.solvers.working_set`).
+    """Solve a problem's NLP with a working set of rows, grown until every row holds
+    (:mod:`~naoopt.optimise.solvers.working_set`).
 
-    The first round runs IPOPT (``first="ipopt"``; ``warm``: ``lam_g`` of all rows and ``lam_x``
-    of an earlier solution to warm-start it) or the Gauss-Newton SQP (``first="sqp"``, from a point
-    next to the answer: :mod:`~naoopt.optimise.solvers.sqp`); the later rounds, which start from the last
+    The first round runs IPOPT (``options.first="ipopt"``, warm-started from ``start.lam_g`` and
+    ``start.lam_x`` where given) or the Gauss-Newton SQP (``"sqp"``, from a point next to the
+    answer: :mod:`~naoopt.optimise.solvers.sqp`); the later rounds, which start from the last
     round's answer, run the SQP. Where the SQP does not converge, IPOPT takes over from its start.
-    (The ``casadi`` evaluator runs IPOPT only.) ``lbx``, ``ubx``: bounds on the variables (a
-    fixed start state). ``layouts``: the caller's layouts of earlier solves, reused where the
-    structure is the same (a planner's)."""
-    t_start = time.perf_counter() if t_build is None else t_build
+    (The ``casadi`` evaluator runs IPOPT only.)
+
+    Args:
+        b: The problem's Builder.
+        x0: The start (every variable, :meth:`Builder.start`).
+        options: How the rounds run (:class:`SolveOptions`).
+        start: An earlier solve's working set and multipliers, and bounds on the variables.
+        layouts: The caller's layouts of earlier solves, reused where the structure is the same
+            (a planner's); filled in.
+
+    Returns:
+        The :class:`~naoopt.optimise.Result`, its ``stats`` a
+            :class:`~naoopt.optimise.result.stats.SolveStats`.
+    """
+    evaluator, log, first, jit, expand = options.evaluator, options.log, options.first, options.jit, options.expand
+    keep, lbx, ubx = start.keep, start.lbx, start.ubx
+    warm = None if start.lam_g is None else {"lam_g": start.lam_g, "lam_x": start.lam_x}
+    t_start = time.perf_counter() if options.t_build is None else options.t_build
     known = {} if layouts is None else layouts
     lbg, ubg, labels = b.bounds()
     full, P_all = _layout(b, None, known)
-    rows = all_rows(full, b.robot, evaluator)
+    kernel = b.kernel(evaluator)  # what the solvers evaluate: built in the kernel layer, once per model
+    rows = all_rows(full, kernel)
     f0 = np.array([np.nan])  # the start's objective: not evaluated where the caller gives the working set
     if keep is None:
         f0, g0 = (np.array(v).ravel() for v in rows(x0, P_all))
@@ -165,7 +236,10 @@ def solve(
     lam_g = np.zeros(len(lbg)) if not warm else np.asarray(warm["lam_g"], dtype=float)
     lam_x = None if not warm else np.asarray(warm["lam_x"], dtype=float)
     x = np.asarray(x0, dtype=float)
-    rounds, stats = [], {}
+    rounds: list[Round] = []
+    sqp_times: dict[str, float] = {}
+    counters: dict[str, float] = {}
+    last: dict[str, object] = {}
     t_setup = time.perf_counter() - t_start
     wall = prepare = 0.0
     tol = max(1e-6, 10 * b.settings.tol)
@@ -175,10 +249,10 @@ def solve(
         method = "sqp" if evaluator == "compiled" and dense_ok and (k > 0 or first == "sqp") else "ipopt"
         warm_start = bool(warm) and k == 0  # a later round starts from the last point, its multipliers anew
         # the method's functions for this layout, built once and kept (not the solve's time)
-        ipopt = (lay, b.robot, b.settings, evaluator, log == "quiet", jit, expand, WARM if warm_start else None)
+        ipopt = (lay, kernel, b.settings, log == "quiet", jit, expand, WARM if warm_start else None)
         t_built = time.perf_counter()
         if method == "sqp":
-            sqp.prepare(lay, b.robot)
+            sqp.prepare(lay, kernel)
         else:
             solver(*ipopt)
         prepare += time.perf_counter() - t_built
@@ -186,11 +260,11 @@ def solve(
         st: dict[str, object] = {}
         sqp_iterations = 0
         if method == "sqp":
-            r = sqp.solve(lay, b.robot, P, x, lbg[keep], ubg[keep], lbx, ubx, lam_g[keep],
+            r = sqp.solve(lay, kernel, P, x, lbg[keep], ubg[keep], lbx, ubx, lam_g[keep],
                           None if log == "quiet" else print, b.settings.max_iter, b.n_motion)  # fmt: skip
             sqp_iterations = r.iterations
             for name, v in r.times.items():
-                stats[f"t_sqp_{name}"] = stats.get(f"t_sqp_{name}", 0.0) + v
+                sqp_times[name] = sqp_times.get(name, 0.0) + v
             if r.success:
                 x, lam_x = r.x, r.lam_x
                 lam_g = np.zeros(len(lbg))
@@ -219,47 +293,55 @@ def solve(
         viol = np.maximum(lbg - g, g - ubg)
         new = np.setdiff1d(np.flatnonzero(~(viol <= GROW)), keep)
         rounds.append(
-            {
-                "rows": int(len(keep)),
-                "method": method,
-                "iterations": int(st["iter_count"]),  # type: ignore[call-overload]
-                "status": st["return_status"],
-                "added": int(len(new)),
-                "sqp_iterations": sqp_iterations,
-            }
+            Round(
+                rows=int(len(keep)),
+                method=method,
+                iterations=int(st["iter_count"]),  # type: ignore[call-overload]
+                status=str(st["return_status"]),
+                added=int(len(new)),
+                sqp_iterations=sqp_iterations,
+            )
         )
         for name, v in st.items():
             if name.startswith(("t_wall_", "t_proc_", "n_call_")):
-                stats[name] = stats.get(name, 0) + v
-        stats.update({k2: st[k2] for k2 in ("return_status", "success", "unified_return_status") if k2 in st})
+                counters[name] = counters.get(name, 0) + v  # type: ignore[operator]
+        last = st
         if not st["success"] or not len(new):
             break
         keep = working_set.grow(keep, new, labels)
-    stats["iter_count"] = sum(r["iterations"] for r in rounds)
-    stats["t_wall_total"] = wall
-    stats["rounds"] = rounds
-    stats["rows"] = int(len(lbg))
-    stats["evaluator"] = evaluator
-    stats["t_build"] = t_setup
-    stats["t_prepare"] = prepare
-    stats["lam_g"], stats["lam_x"], stats["keep"], stats["x"] = lam_g, lam_x, np.asarray(keep), x
+    stats = SolveStats(
+        evaluator=evaluator,
+        rows=int(len(lbg)),
+        rounds=tuple(rounds),
+        iter_count=sum(r.iterations for r in rounds),
+        return_status=str(last["return_status"]),
+        success=bool(last["success"]),
+        t_wall_total=wall,
+        t_build=t_setup,
+        t_prepare=prepare,
+        lam_g=lam_g,
+        lam_x=lam_x,
+        keep=np.asarray(keep),
+        x=x,
+        sqp_times=sqp_times,
+        ipopt_counters=counters,
+    )
     bad = [
         {"constraint": labels[i][0], "t": float(labels[i][1]), "by": float(viol[i])}
         for i in np.flatnonzero(~(viol <= tol))
     ]
-    f = float(f_all[0])
     return Result(
-        str(stats["return_status"]),
-        bool(stats["success"]) and not bad,
-        int(stats["iter_count"]),
-        wall,
-        f,
-        float(f0[0]),
-        x[: b.n_motion],
-        np.asarray(x0)[: b.n_motion],
-        b.spline,
-        stats,
-        bad,
-        b.swing,
-        x[b.n_motion :].reshape(-1, 6),
+        status=stats.return_status,
+        success=stats.success and not bad,
+        iterations=stats.iter_count,
+        wall_time=wall,
+        objective=float(f_all[0]),
+        initial_objective=float(f0[0]),
+        params=x[: b.n_motion],
+        initial_params=np.asarray(x0)[: b.n_motion],
+        spline=b.spline,
+        stats=stats,
+        grid_violations=bad,
+        swing=b.swing,
+        wrenches=x[b.n_motion :].reshape(-1, 6),
     )

@@ -1,26 +1,9 @@
 """A Gauss-Newton SQP for solves that start next to their answer: re-plans and a working set's
 later rounds.
 
-IPOPT is an interior-point method: from a point next to the optimum, after a centimetre's change
-of the step length, it still walks the barrier path (20-50 iterations measured). An SQP with an
-active-set QP takes the solution's active set with it. Each iteration here evaluates the NLP's
-gradient, constraint rows and Jacobian and the Gauss-Newton Hessian in one compiled call
-(:mod:`~naoopt.optimise.problem.functions`), and solves
-
-    min_d  1/2 d^T H d + grad^T d   s.t.  lbg - g <= J d <= ubg - g,  lbx - x <= d <= ubx - x,
-
-holding only the rows within reach of the step (their slack below ``REACH`` times the change the
-last step made to them, or active): the others are checked on the linearisation after the QP and
-join it when it breaks them, with every row that step moves near its bound. The QP
-(:mod:`~naoopt.optimise.solvers.qp`) is solved over a block Cholesky of H, first on the last active set,
-else by DAQP (a dual active-set QP solver) warm-started with the last multipliers. Full steps,
-with a backtracking on the l1 merit function when it does not decrease. The Gauss-Newton Hessian
-gives linear convergence (a rate of about 0.15 per iteration measured on paper_walk_v5; the exact
-Hessian, tried through CasADi's evaluator from a re-plan's warm start, converged quadratically but
-took 4 iterations to the GN's 6, at the price of the dynamics' second derivatives compiled and
-evaluated at every sample, and of an indefinite QP to convexify), so it stops when what is left
-of the variables, estimated as rate / (1 - rate) times the last step, is below ``STEP_TOL`` of the
-largest (the wrenches, N). When it does not converge, the caller falls back to IPOPT.
+Each iteration evaluates the NLP's values and derivatives in one compiled call, solves a QP on the
+rows within reach of the step (:mod:`~naoopt.optimise.solvers.qp`) and takes a full step unless the
+l1 merit function rises; the method and its convergence are on the documentation's optimisation page.
 """
 
 from __future__ import annotations
@@ -36,8 +19,7 @@ import scipy.sparse as sps
 from threadpoolctl import ThreadpoolController
 
 from ...errors import InputError
-from ...models import Robot
-from ..kernel import sources as library
+from ..kernel.handle import Kernel
 from ..problem.functions import step_function
 from ..problem.layout import Built, Layout
 from . import qp
@@ -46,8 +28,12 @@ from .qp import BIG
 Args = ParamSpec("Args")
 R = TypeVar("R")
 
+#: Iterations at most of a solve.
 MAX_ITER = 40
+#: The solve has converged when what is left of the variables is below this fraction of the
+#: largest (1 + max |x|).
 STEP_TOL = 2e-6
+#: A row joins the QP when its slack is below this many times the change the last step made to it.
 REACH = 2.0
 RETRIES = 20  # QPs an iteration may take for the rows its steps break
 FEASIBLE = 1e-8  # the largest violation of a held row at an answer (the rows' own units)
@@ -55,7 +41,21 @@ FEASIBLE = 1e-8  # the largest violation of a held row at an answer (the rows' o
 
 @dataclass
 class SqpResult:
-    """The outcome of :func:`solve`: the point, its multipliers (rows, variables), iterations."""
+    """The outcome of :func:`solve`: the point, its multipliers (rows, variables), iterations.
+
+    Attributes:
+        x: The last point, ``lay.n_x`` variables.
+        lam_g: The held rows' multipliers (DAQP's signs: > 0 at an upper bound, < 0 at a lower one).
+        lam_x: The variables' bounds' multipliers.
+        f: The objective at ``x``.
+        iterations: The iterations taken.
+        success: Whether it converged (with every held row within :data:`FEASIBLE`).
+        status: ``"Solve_Succeeded"`` (IPOPT's name), ``"Maximum_Iterations_Exceeded"``,
+            ``"QP rows did not settle"`` or ``"QP failed (DAQP exit flag <flag>)"``.
+        qp_rows: The rows each iteration's QP held.
+        times: Where the time went (s): ``evaluations`` (the compiled evaluations) and ``qp`` (the
+            QPs, their setup included).
+    """
 
     x: np.ndarray
     lam_g: np.ndarray
@@ -65,15 +65,14 @@ class SqpResult:
     success: bool
     status: str
     qp_rows: list[int] = field(default_factory=list)
-    #: Where the time went (s): the compiled evaluations, the QPs (their setup included).
     times: dict[str, float] = field(default_factory=dict)
 
 
 class _Step:
     """(x, p) -> (f, grad, g, J, H) of a layout in one call, with J and H as scipy matrices."""
 
-    def __init__(self, lay: Layout, robot: Robot) -> None:
-        self.fn, J_sp, H_sp = step_function(lay, library.functions(robot))
+    def __init__(self, lay: Layout, kernel: Kernel) -> None:
+        self.fn, J_sp, H_sp = step_function(lay, kernel.functions)
         self.H_index = (np.array(H_sp.row()), np.array(H_sp.colind()), H_sp.shape)
         # J's nonzeros come in CasADi's column order: its CSR pattern and the permutation into it
         # once (sorting them at every call cost a CSC matrix and its conversion)
@@ -122,16 +121,26 @@ def _violation(g: np.ndarray, lbg: np.ndarray, ubg: np.ndarray) -> np.ndarray:
     return np.maximum(np.maximum(lbg - g, g - ubg), 0.0)
 
 
-def prepare(lay: Layout, robot: Robot) -> None:
-    """Build the compiled step of layout ``lay`` (kept for the process: :data:`_STEPS`) ahead of a
-    :func:`solve`."""
+def prepare(lay: Layout, kernel: Kernel) -> None:
+    """Build the compiled step of a layout (kept for the process: :data:`_STEPS`) ahead of a :func:`solve`.
+
+    Args:
+        lay: The NLP's layout.
+        kernel: The compiled kernel it evaluates (:meth:`Builder.kernel`).
+
+    Raises:
+        InputError: ``lay`` is not a layout, or ``kernel`` not a compiled kernel.
+    """
     if not isinstance(lay, Layout):
         raise InputError("lay", "a naoopt.optimise.problem.layout.Layout", type(lay).__name__)
-    _step(lay, robot)
+    _step(lay, kernel)
 
 
-def _step(lay: Layout, robot: Robot) -> _Step:
-    return _STEPS.get((lay.key(), robot.parameter_hash), lambda: _Step(lay, robot))
+def _step(lay: Layout, kernel: Kernel) -> _Step:
+    if not isinstance(kernel, Kernel) or kernel.evaluator != "compiled":
+        got = kernel.evaluator if isinstance(kernel, Kernel) else type(kernel).__name__
+        raise InputError("kernel", "the compiled kernel (Builder.kernel('compiled'))", got)
+    return _STEPS.get((lay.key(), kernel.key), lambda: _Step(lay, kernel))
 
 
 @cache
@@ -142,7 +151,7 @@ def _blas() -> ThreadpoolController:
 def _one_blas_thread(f: Callable[Args, R]) -> Callable[Args, R]:
     """``f`` with numpy's and scipy's BLAS on one thread: the SQP's matrices are small, and
     OpenBLAS's threads, spinning on after each call, took the core the kernel's evaluation runs on
-    (measured at 400 samples: 18 against 5.6 ms a QP, and the evaluations 8 against 5.5 ms at 200)."""
+    (slower QPs and evaluations: see the benchmarks page)."""
 
     @wraps(f)
     def limited(*args: Args.args, **kwargs: Args.kwargs) -> R:
@@ -155,7 +164,7 @@ def _one_blas_thread(f: Callable[Args, R]) -> Callable[Args, R]:
 @_one_blas_thread
 def solve(
     lay: Layout,
-    robot: Robot,
+    kernel: Kernel,
     P: np.ndarray,
     x0: np.ndarray,
     lbg: np.ndarray,
@@ -167,19 +176,47 @@ def solve(
     max_iter: int = MAX_ITER,
     n_global: int | None = None,
 ) -> SqpResult:
-    """Run the SQP on layout ``lay`` with numbers ``P`` (``lay.n_p``) from ``x0`` (``lay.n_x``),
-    the held rows' bounds ``lbg``, ``ubg`` (one per row of ``lay.keep``), the variables' ``lbx``,
-    ``ubx`` and the rows' multipliers ``lam_g`` (a warm start); see the module docstring.
-    ``printer`` gets a header and a line per iteration (objective, largest violation, step, QP rows,
-    step length), as IPOPT's iteration table does; ``max_iter`` caps the iterations (at ``MAX_ITER``).
-    ``n_global``: the variables before the split's 6-wide wrench blocks (default: all of them).
-    numpy's BLAS runs on one thread meanwhile (:func:`_one_blas_thread`)."""
+    """Run the Gauss-Newton SQP on a layout's NLP; numpy's BLAS runs on one thread meanwhile.
+
+    Each iteration solves the QP on the rows within :data:`REACH` of the step (rows it breaks join
+    it, up to :data:`RETRIES` times), then takes the full step unless the l1 merit function rises
+    (halved, 12 trials at most). The convergence is linear: the solve stops when what is left of the
+    variables, estimated as rate / (1 - rate) times the last full step, is below :data:`STEP_TOL` of
+    the largest (1 + max |x|) and every held row holds to :data:`FEASIBLE`. Where it does not
+    converge, the caller falls back to IPOPT.
+
+    Args:
+        lay: The NLP's layout.
+        kernel: The compiled kernel it evaluates (:meth:`Builder.kernel`).
+        P: The NLP's numbers, ``lay.n_p`` (:meth:`Builder.data`).
+        x0: The start, ``lay.n_x`` variables (the torso's Hermite values and slopes, m and m/s,
+            the free swing's likewise, then the split's wrenches, N and N m), clipped to the
+            variables' bounds.
+        lbg: Lower bounds of the held rows, one per row of ``lay.keep``.
+        ubg: Upper bounds of the held rows.
+        lbx: Lower bounds of the variables (default: none).
+        ubx: Upper bounds of the variables (default: none).
+        lam_g: The held rows' multipliers of a warm start, in DAQP's signs (default: zeros;
+            those below 1e-6 of the largest, an interior point's inactive rows, are dropped).
+        printer: Gets a header and a line per iteration (objective, largest violation, step, QP
+            rows, step length), as IPOPT's iteration table does (default: nothing printed).
+        max_iter: Iterations at most (capped at :data:`MAX_ITER`).
+        n_global: The variables before the split's 6-wide wrench blocks (default: all of them;
+            taken as all where the Hessian's pattern couples two blocks).
+
+    Returns:
+        The :class:`SqpResult`: the point, the multipliers, the objective, the iterations, whether
+            it converged and why not, the QPs' rows and where the time went.
+
+    Raises:
+        InputError: A vector of the wrong size (named), or not a compiled kernel.
+    """
     sizes = {"P": (P, lay.n_p), "x0": (x0, lay.n_x), "lbg": (lbg, len(lay.keep)), "ubg": (ubg, len(lay.keep)),
              "lbx": (lbx, lay.n_x), "ubx": (ubx, lay.n_x), "lam_g": (lam_g, len(lay.keep))}  # fmt: skip
     for name, (v, size) in sizes.items():
         if v is not None and np.shape(v) != (size,):
             raise InputError(name, f"{size} numbers (the layout's)", f"shape {np.shape(v)}")
-    step = _step(lay, robot)
+    step = _step(lay, kernel)
     n, m = lay.n_x, len(lay.keep)
     n_global = n if n_global is None else step.blocks_from(int(n_global))
     lbx = np.full(n, -np.inf) if lbx is None else np.asarray(lbx, dtype=float)

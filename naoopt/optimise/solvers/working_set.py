@@ -1,27 +1,15 @@
 """The working set: the NLP holds the rows that can bind, the others are checked after each solve.
 
-At the optimum of a committed problem about 200 of its 12,120 rows bind (at 200 samples: the
-double-support split's contact cones and load transfer, a few knee-speed samples, the hip-height
-bound, the swing's clearance); the joint and torque limits, the reach and the ZMP keep clear of
-their bounds. IPOPT's work per iteration grows with the rows, so the solve holds a working set:
-every row on a coarse grid of the samples (``SPACING`` apart) and the rows the start violates.
-(Holding also the rows near their bounds at the start, or every double-support row, made it
-slower: the start is far from the optimum, and the rows that bind are few.) After a solve every
-row is evaluated; the violated ones and their neighbours (same kind, within ``SPREAD`` of their
-time) join the set and the solve goes on from the last point with the Gauss-Newton SQP
-(:mod:`~naoopt.optimise.solvers.sqp`), until no dropped row is violated.
-
-The answer is the full problem's: a point that solves the reduced NLP and satisfies every dropped
-row is a KKT point of the full NLP with zero multipliers on the dropped rows.
+:func:`initial` picks the first set (every row on a coarse grid of the samples, and the rows the
+start violates); :func:`grow` adds the violated rows and their neighbours after a round.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-#: Time between the samples whose every row is held from the start (s). Measured at 200 samples on
-#: the committed problems (solve time, s): 0.02 s 1.0-1.2 (with every double-support row held too),
-#: 0.04 s 0.40-0.65, 0.06 s 0.37-0.58, 0.08 s 0.41-0.98 (more rows to add, a round more).
+#: Time between the samples whose every row is held from the start (s): the fastest of the spacings
+#: tried (a finer grid holds more rows, a coarser one leaves more to add; see the benchmarks page).
 SPACING = 0.06
 #: A violated row brings the rows of its kind within this time of it (s).
 SPREAD = 0.015
@@ -29,7 +17,20 @@ SPREAD = 0.015
 
 def initial(labels: list[tuple[str, float]], g0: np.ndarray, lbg: np.ndarray, ubg: np.ndarray, dt: float,
             cycle: float) -> np.ndarray:  # fmt: skip
-    """The first working set (indices of rows) for rows labelled ``labels`` with values ``g0`` at the start."""
+    """The first working set: every row of the samples on a coarse grid, and the rows the start violates.
+
+    Args:
+        labels: Each row's (kind, time (s)) (:meth:`~naoopt.optimise.Builder.bounds`).
+        g0: Each row's value at the start (NaN where not defined there).
+        lbg: The rows' lower bounds.
+        ubg: The rows' upper bounds.
+        dt: The time between samples (s).
+        cycle: The cycle time (s), the scale of the grid's tolerance.
+
+    Returns:
+        The indices of the rows held, sorted: those at the times on the grid of :data:`SPACING`
+            (rounded to whole samples) and those violated, or not defined, at the start.
+    """
     t = np.array([lab[1] for lab in labels])
     every = max(1, int(round(SPACING / dt)))
     on_grid = np.abs(np.round(t / (every * dt)) * every * dt - t) < 1e-9 * max(1.0, cycle)
@@ -39,7 +40,17 @@ def initial(labels: list[tuple[str, float]], g0: np.ndarray, lbg: np.ndarray, ub
 
 
 def grow(keep: np.ndarray, violated: np.ndarray, labels: list[tuple[str, float]]) -> np.ndarray:
-    """``keep`` with the ``violated`` rows and their neighbours (same kind within ``SPREAD`` s)."""
+    """The working set grown by the violated rows and their neighbours.
+
+    Args:
+        keep: The rows held (indices).
+        violated: The rows found violated outside it (indices).
+        labels: Each row's (kind, time (s)).
+
+    Returns:
+        The indices of ``keep``, the ``violated`` rows and every row of the same kind within
+            :data:`SPREAD` of one of them, sorted and unique.
+    """
     t = np.array([lab[1] for lab in labels])
     _, kind = np.unique([lab[0] for lab in labels], return_inverse=True)
     add = np.zeros(len(labels), dtype=bool)

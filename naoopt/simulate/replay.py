@@ -1,10 +1,7 @@
 """``naoopt simulate``: replay the gaits of a results folder in MuJoCo and write what happened.
 
-For each gait (``baseline.csv`` = the paper's, ``optimised.csv``, ``preview*.csv``) the figures go
-to ``summary.json -> simulation -> <gait>`` and the plots (and the video, if asked) to
-``results/<problem>/sim_<gait>/``, written in a temporary folder and swapped into place. Every
-input (folder, gaits, settings, video format) is checked before anything is simulated or
-written, so a bad one changes nothing.
+:func:`run_simulate` checks every input first, then writes each gait's figures to ``summary.json``
+and its plots (and video) to ``results/<problem>/sim_<gait>/``.
 """
 
 from __future__ import annotations
@@ -18,7 +15,7 @@ from .. import models
 from .._files import atomic_folder
 from ..errors import InputError
 from ..gait import Problem, load_problem
-from ..results.pipeline import GAITS
+from ..results.compare import GAITS
 from ..results.report import TIMING_FILE, file_sha256
 from .measure import measure
 from .plan import load_plan
@@ -119,16 +116,37 @@ def run_simulate(
 ) -> tuple[dict, dict[str, Rollout]]:
     """Replay ``gaits`` (default: every gait of the folder) and write the results.
 
-    Args:
-        folder: ``results/<problem>``.
-        gaits: Summary keys (``baseline`` or ``paper``, ``optimised``, ...) or ``["all"]``.
-        options: Settings over the problem file's ``[simulate]`` table (None = not given).
-        video: ``""`` for ``sim_<gait>/replay.gif``, a format (``gif``, ``mp4``, ``png``: a filmstrip)
-            for ``sim_<gait>/replay.<format>``, or a file (``.gif``, ``.mp4`` or ``.png``); with several
-            gaits the gait's name is added to the file's stem.
-        plots: Write the figures.
+    Every input (folder, gaits, settings, video format) is checked before anything is simulated
+    or written. Each gait's figures go to ``summary.json -> simulation -> <gait>`` (the other
+    gaits' earlier figures kept) and to ``sim_<gait>/simulation.json``, its wall time and
+    real-time factor to ``sim_<gait>/timing.json``; ``sim_<gait>/`` is written in a temporary
+    folder and swapped into place.
 
-    Returns the updated summary and the rollouts.
+    Args:
+        folder: A results folder written by ``naoopt optimise`` (``results/<problem>/``), with its
+            ``summary.json`` and gait CSVs; its problem file gives the model and ``[simulate]``.
+        gaits: Summary keys (``baseline`` or ``paper``, ``optimised``, ...) or ``["all"]``; None
+            or empty: every gait of the folder that has a CSV.
+        options: Settings over the problem file's ``[simulate]`` table, by
+            :class:`~naoopt.simulate.settings.SimSettings` field (None = not given).
+        video: None for no video; ``""`` for ``sim_<gait>/replay.gif``, a format (``gif``,
+            ``mp4``, ``png``: a filmstrip) for ``sim_<gait>/replay.<format>``, or a file (``.gif``,
+            ``.mp4`` or ``.png``) in an existing folder; with several gaits the gait's name is
+            added to the file's stem.
+        plots: Write the figures (``tracking.png``, ``cop.png``, ``torso.png``, ``torques.png``).
+
+    Returns:
+        ``(summary, rollouts)``: the updated summary (with each replayed gait's ``wall_time`` and
+        ``real_time_factor`` added for display, though not written to ``summary.json``) and the
+        :class:`~naoopt.simulate.run.Rollout` of each gait by key.
+
+    Raises:
+        InputError: The folder has no readable ``summary.json`` or no problem file, a gait is not
+            in the folder, the video is not a known format or folder (or MP4 without ``ffmpeg``),
+            an option is invalid, or the summary is of another model than the problem's.
+        ProblemFileError: The problem file, or its ``[simulate]`` table, is invalid.
+        ModelError: MuJoCo refuses the model, or the compiled model differs from naoopt's
+            (:func:`~naoopt.simulate.robot.check`).
     """
     path, summary, problem, settings, keys = prepare(folder, gaits, options)
     targets = video_targets(path, keys, video)

@@ -1,10 +1,8 @@
-"""The commands' work: analyse a problem's gait, optimise it, verify it densely, write the results.
+"""A problem's results folder: its gait analysed, optimised and verified densely, and written.
 
-``results/<problem>/`` holds ``baseline.csv`` (the paper's splines through the model),
-``preview.csv`` and ``preview_multibody.csv`` (the ZMP preview-control baseline on the same
-footsteps, and after its two-stage correction), ``optimised.csv`` (after ``naoopt optimise``),
-``summary.json`` and the plots. A failed optimisation is written to ``results/<problem>.failed/``
-and never touches the earlier result.
+:func:`run_analyse` and :func:`run_optimise` write ``results/<problem>/`` (a failed optimisation
+``results/<problem>.failed/``); :func:`optimise_problem` is the same for a problem already read
+(a sweep's point). The files of a results folder: the Results page.
 """
 
 from __future__ import annotations
@@ -19,9 +17,10 @@ import numpy as np
 from .. import models
 from ..errors import InputError
 from ..gait import Analysis, PreviewGait, Problem, ProblemFileError, analysis, load_problem, trajectories
-from ..models import JOINT_NAMES, Robot
+from ..models import Robot
 from ..optimise import VERIFY_FACTOR, Result, Settings, dense_failures, optimise, verify
 from . import report
+from .compare import TITLES
 from .keys import problem_key
 from .previews import preview_blocks
 
@@ -30,7 +29,19 @@ OPTIMISED_KEYS = ("optimised", "settings", "solver", "verification", "violations
 
 
 def cost(a: Analysis, settings: Settings) -> float:
-    """The optimiser's objective evaluated on an analysed gait (same grid, same weights)."""
+    """The optimiser's objective evaluated on an analysed gait (same grid, same weights).
+
+    Args:
+        a: The gait sampled through the model (:class:`naoopt.gait.Analysis`), one cycle on a
+            uniform grid.
+        settings: The problem's checked ``[optimise]`` settings (:class:`naoopt.optimise.Settings`):
+            their ``cost``, ``weights`` and ``energy_smoothing``.
+
+    Returns:
+        With ``cost = "torque"``, the weighted squared joint torques summed over the samples times
+            the sample interval (N^2 m^2 s); with ``"energy"``, the absolute total mechanical power
+            ``tau . qd``, smoothed as ``sqrt(P^2 + energy_smoothing^2)``, summed the same way (J).
+    """
     dt = a.t[1] - a.t[0]
     tau = a.data["tau"]
     if settings.cost == "torque":
@@ -71,8 +82,28 @@ def _previews(problem: Problem, robot: Robot, settings: Settings) -> dict[str, t
 
 
 def run_analyse(problem_path: object, out: object) -> tuple[Analysis, Path]:
-    """``naoopt analyse``: the problem's gait and the preview-control gaits through its model,
-    written to ``out/<problem>/``."""
+    """``naoopt analyse``: the problem's gait and the preview-control gaits through its model.
+
+    Writes ``out/<problem>/`` atomically: ``baseline.csv``, ``preview.csv`` (and
+    ``preview_multibody.csv`` with ``[preview] multibody``), ``summary.json`` and the plots. An
+    earlier optimisation in that folder whose key is the problem's is kept (its ``summary.json``
+    blocks, its wall times and ``optimised.csv``), and so are the simulations of the plans written
+    again byte for byte (:func:`~naoopt.results.report.carry_simulations`).
+
+    Args:
+        problem_path: The problem file (a path to its TOML).
+        out: The folder the results folder goes into (e.g. ``results``; created if missing).
+
+    Returns:
+        ``(analysis, folder)``: the paper's gait through the model (:class:`naoopt.gait.Analysis`)
+            and the folder written, ``out/<problem>``.
+
+    Raises:
+        ProblemFileError: The problem file is missing, unreadable or malformed, or its
+            ``[optimise]`` table is invalid.
+        UnreachableError: The model cannot follow the problem's gait (a sole out of reach, a knee
+            bent less than ``knee_margin``, a joint beyond its limit).
+    """
     problem = load_problem(problem_path)
     robot = models.load(problem.model)
     settings = _settings(problem, robot)
@@ -106,7 +137,18 @@ def run_analyse(problem_path: object, out: object) -> tuple[Analysis, Path]:
 
 
 def violated(result: Result) -> list[dict[str, object]]:
-    """The solver-grid violations grouped by constraint: samples (distinct times), times, largest amount."""
+    """The solver-grid violations grouped by constraint: their samples, times and largest amount.
+
+    Args:
+        result: The optimiser's result (:class:`naoopt.optimise.Result`); its ``grid_violations``
+            are the rows violated on the solver's grid.
+
+    Returns:
+        One dict per violated constraint, sorted by its name, with the keys ``constraint``,
+            ``samples`` (how many distinct sample times), ``from_t`` and ``to_t`` (the first and
+            last of them, s) and ``max_by`` (the largest violation, in the constraint's unit); empty
+            when nothing is violated.
+    """
     groups: dict[str, list[dict[str, object]]] = {}
     for v in result.grid_violations:
         groups.setdefault(str(v["constraint"]), []).append(v)
@@ -123,8 +165,20 @@ def violated(result: Result) -> list[dict[str, object]]:
 
 
 def run_optimise(problem_path: object, out: object, **options: object) -> tuple[dict, Path, bool]:
-    """``naoopt optimise``: returns (summary, folder written, success); ``options`` as
-    :func:`optimise_problem` takes them."""
+    """``naoopt optimise``: read a problem file and do :func:`optimise_problem` on it.
+
+    Args:
+        problem_path: The problem file (a path to its TOML).
+        out: The folder the results folder goes into (e.g. ``results``).
+        **options: The keyword arguments of :func:`optimise_problem` (``quiet``, ``jit``,
+            ``compiled``, ``evaluator``, ``verbose``, ``method``).
+
+    Returns:
+        ``(summary, folder, success)`` as :func:`optimise_problem` returns them.
+
+    Raises:
+        ProblemFileError: The problem file is missing, unreadable or malformed.
+    """
     return optimise_problem(load_problem(problem_path), out, **options)  # type: ignore[arg-type]
 
 
@@ -138,8 +192,41 @@ def optimise_problem(
     verbose: bool = False,
     method: str = "sqp",
 ) -> tuple[dict, Path, bool]:
-    """What ``naoopt optimise`` does, for a problem already read (e.g. a sweep's point): writes
-    ``out/<problem.name>/`` (or ``<name>.failed/``) and returns (summary, folder written, success)."""
+    """What ``naoopt optimise`` does, for a problem already read (e.g. a sweep's point).
+
+    Analyses the paper's gait and the preview-control gaits, optimises (from the preview gait
+    with ``[optimise] start = "preview"``, the multibody-corrected one where there is one),
+    re-checks the optimum densely (:func:`~naoopt.optimise.verify`) and writes the results
+    folder atomically: ``out/<problem.name>/`` on success, else ``out/<problem.name>.failed/``
+    with a ``FAILED`` file (the solver's status, then each violation), the earlier result left
+    as it was. The simulations of a folder written again are kept where their plan is the same
+    file (:func:`~naoopt.results.report.carry_simulations`).
+
+    Args:
+        problem: The problem (:func:`naoopt.gait.load_problem`).
+        out: The folder the results folder goes into (e.g. ``results``; created if missing).
+        quiet: No solver log.
+        jit: Compile the NLP's graph with CasADi's jit (default: the file's ``optimise.jit``).
+        compiled: The older switch: True for ``evaluator="compiled"``, False for ``"casadi"``.
+        evaluator: ``"compiled"`` (default) or ``"casadi"`` (:func:`naoopt.optimise.optimise`).
+        verbose: IPOPT's whole log; by default only its iteration lines.
+        method: ``"sqp"`` (default) or ``"ipopt"``, the first round's solver.
+
+    Returns:
+        ``(summary, folder, success)``. ``summary`` is the folder's ``summary.json`` with its
+            ``timing`` block (the solver's wall times, written to ``timing.json``): ``problem``,
+            ``problem_file``, ``key``, ``model``, ``samples``, ``gait``, ``baseline``, the preview
+            gaits' blocks (``preview``, ``preview_multibody``), ``spline_jumps``,
+            ``constraints_vs_published``, ``optimised``, ``settings``, ``solver``, ``verification``,
+            ``violations``. ``success``: the solver converged and neither its grid nor the dense
+            re-check finds a violation.
+
+    Raises:
+        ProblemFileError: The problem's ``[optimise]`` table is invalid.
+        UnreachableError: The model cannot follow the problem's own gait.
+        InputError: ``method`` or ``evaluator`` is unknown, or ``compiled`` contradicts
+            ``evaluator``.
+    """
     robot = models.load(problem.model)
     settings = _settings(problem, robot)
     base = analysis.analyse(problem, robot, weights=settings.weights, limits=settings.torque_limits)
@@ -175,9 +262,9 @@ def optimise_problem(
         "objective": result.objective,
         "start": settings.start,
         "start_objective": result.initial_objective,
-        "evaluator": result.stats.get("evaluator"),
-        "rows": result.stats.get("rows"),
-        "working_set": result.stats.get("rounds"),
+        "evaluator": result.stats.evaluator,
+        "rows": result.stats.rows,
+        "working_set": [r.as_dict() for r in result.stats.rounds],
         "torso_knots": list(result.spline.knots),
         "torso_parameters": list(result.params),
     }
@@ -202,122 +289,13 @@ def optimise_problem(
     return summary, target, ok
 
 
-def _g(x: float | None) -> str:
-    return "n/a" if x is None else f"{x:.3g}"
-
-
-#: The gaits a summary may hold, in the order they are shown: (summary key, column title).
-GAITS = (
-    ("baseline", "paper"),
-    ("preview", "preview"),
-    ("preview_multibody", "preview+mb"),
-    ("optimised", "optimised"),
-)
-TITLES = dict(GAITS)
-
-
-def table(summary: dict) -> str:
-    """The side-by-side comparison of the gaits of a results folder (the paper's first, the
-    optimised last; the change is the optimised gait's against the paper's)."""
-    if summary.get("optimised") is None:
-        return "no optimised gait in this folder: run 'naoopt optimise' on its problem"
-    gaits = [(k, title, summary[k]) for k, title in GAITS if summary.get(k) is not None]
-    b = summary["baseline"]
-    W = 11
-
-    def pct(x: float, y: float) -> str:
-        return f"{100 * (y - x) / x:+7.1f}%" if x else "    n/a"
-
-    def row(label: str, values: list[float | None], fmt: str = "11.4f", change: bool = True) -> str:
-        cells = "".join(f"{'n/a':>{W}s}" if v is None else f"{v:{fmt}}" for v in values)
-        tail = pct(values[0], values[-1]) if change and values[0] is not None and values[-1] is not None else ""
-        return f"{label:22s}{cells}{tail}"
-
-    def get(g: dict, *keys: str) -> float | None:
-        v: object = g
-        for k in keys:
-            if not isinstance(v, dict) or k not in v:
-                return None
-            v = v[k]
-        return None if v is None else float(v)  # type: ignore[arg-type]
-
-    def mm(x: float | None) -> float | None:
-        return None if x is None else 1e3 * x
-
-    def ratio(x: float | None, y: float | None) -> float | None:
-        return None if x is None or not y else x / y
-
-    sv = summary["solver"]
-    wall = ((summary.get("timing") or {}).get("solver") or {}).get("wall_time")
-    lines = [
-        f"{summary['problem']} on {summary['model']}: {summary['samples']} samples, solver {sv['status']} "
-        f"in {sv['iterations']} iterations" + ("" if wall is None else f", {wall:.2f} s"),
-        f"{'':22s}" + "".join(f"{t:>{W}s}" for _, t, _ in gaits) + f"{'change':>9s}",
-        row("cost (objective)", [get(g, "cost") for *_, g in gaits]),
-        row("energy |tau.qd| (J)", [get(g, "energy") for *_, g in gaits]),
-        row(
-            "min ZMP margin (mm)",
-            [None if (m := get(g, "zmp", "min_margin")) is None else m * 1e3 for *_, g in gaits],
-            "11.2f",
-            change=False,
-        ),
-        *(
-            [
-                row("ZMP error/plan max mm", [mm(get(g, "zmp_error", "max")) for *_, g in gaits], "11.2f", False),
-                row("ZMP error/plan RMS mm", [mm(get(g, "zmp_error", "rms")) for *_, g in gaits], "11.2f", False),
-            ]
-            if any(get(g, "zmp_error", "max") is not None for *_, g in gaits)
-            else []
-        ),
-        *(
-            [row("cost / preview's", [ratio(get(g, "cost"), pv_cost) for *_, g in gaits], "11.3f", False)]
-            if (pv_cost := get(summary.get("preview") or {}, "cost"))
-            else []
-        ),
-        row("hip height min (m)", [get(g, "hip_height", "min") for *_, g in gaits], change=False),
-        row("hip height max (m)", [get(g, "hip_height", "max") for *_, g in gaits], change=False),
-        row("stance knee min (rad)", [get(g, "stance_knee", "min") for *_, g in gaits], change=False),
-        row("peak speed / limit", [get(g, "peak_speed_ratio") for *_, g in gaits], "11.3f", change=False),
-        f"{'RMS torque (N m)':22s}",
-    ]
-    for j in JOINT_NAMES:
-        lines.append(row(f"  {j}", [get(g, "torque", j, "rms") for *_, g in gaits]))
-    lines.append(f"{'peak torque (N m)':22s}")
-    for j in JOINT_NAMES:
-        lines.append(row(f"  {j}", [get(g, "torque", j, "peak") for *_, g in gaits]))
-    lines.append(f"{'peak speed / limit':22s}")
-    for j in JOINT_NAMES:
-        lines.append(row(f"  {j}", [get(g, "speed", j, "ratio") for *_, g in gaits], "11.3f", change=False))
-    lines.append(f"{'peak |qdd| (rad/s^2)':22s}")
-    for j in JOINT_NAMES:
-        lines.append(row(f"  {j}", [get(g, "acceleration", j, "peak") for *_, g in gaits], "11.1f", change=False))
-    over = [t for k, t, g in gaits if k == "baseline" and (get(g, "peak_speed_ratio") or 0.0) > 1.0]
-    if over:
-        lines.append(
-            f"the paper's gait exceeds a speed limit ({b['peak_speed_joint']} at "
-            f"{get(b, 'peak_speed_ratio'):.2f}x): it stays the baseline, reported as it is"
-        )
-    for _, title, g in gaits:
-        if g.get("unreachable"):
-            lines.append(f"{title}: {g['unreachable']}")
-    v = summary["verification"]
-    lines.append(
-        f"verified at {v['samples']} samples: min ZMP margin {(v['min_zmp_margin'] or float('nan')) * 1e3:.2f} mm "
-        f"(required {v['required_zmp_margin'] * 1e3:.1f}), {v['samples_below_margin']} samples below it, "
-        f"torque excess {_g(v['max_torque_excess'])} N m, joint-limit excess {_g(v['max_joint_limit_excess'])} rad, "
-        f"speed excess {_g(v.get('max_speed_excess'))} rad/s, {v.get('samples_out_of_reach', 0)} samples out of reach"
-    )
-    return "\n".join(lines)
-
-
 __all__ = [
-    "GAITS",
+    "OPTIMISED_KEYS",
     "VERIFY_FACTOR",
     "cost",
     "optimise_problem",
     "run_analyse",
     "run_optimise",
-    "table",
     "verify",
     "violated",
 ]

@@ -1,30 +1,26 @@
 """``naoopt regenerate``: everything under ``results/``, ``codegen/`` and ``docs/img/`` from the code.
 
-:func:`check` says what is stale without running anything: a codegen folder whose manifest is not
-what the code generates for its model today (:func:`naoopt.codegen.stale`,
-:func:`naoopt.optimise.kernel.sources.stale`), a results folder whose stored key differs from the key of
-its problem file (:func:`naoopt.results.keys.problem_key`), a simulation of another plan, a sweep
-point without a result of its key, a gait library built from other points. :func:`regenerate`
-runs, in this order, the code generation, ``naoopt optimise`` and ``naoopt simulate`` on every
-problem file, ``naoopt sweep`` on every sweep file, the gait library's export and the copy of the
-documentation's figures.
+:func:`check` lists what is stale without running anything; :func:`regenerate` runs the steps
+that make it again. What "stale" means, and the steps in their order: the documentation's page
+Regenerating the results.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import shutil
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from . import codegen, models
-from .errors import InputError
-from .gait import load_problem
-from .optimise import Settings
-from .optimise.kernel import sources as library
-from .results import report
-from .results.keys import problem_key
+from .. import codegen, models
+from ..errors import InputError
+from ..gait import load_problem
+from ..optimise import Settings
+from ..optimise.kernel import sources as library
+from ..results import report
+from ..results.keys import problem_key
 
 #: The models whose C (``codegen/<model>/``) and kernel (``codegen/nlp/<model>/``) are committed.
 CODEGEN_MODELS = ("paper", "nao_v5")
@@ -44,7 +40,13 @@ DOC_FIGURES = (
 
 @dataclass(frozen=True)
 class Stale:
-    """One stale thing: ``path`` (relative to the repository) and why."""
+    """One stale thing: ``path`` (relative to the repository) and why.
+
+    Attributes:
+        path: What is stale, relative to the repository (e.g. ``"results/paper_walk"``,
+            ``"results/paper_walk/sim_optimised"``, ``"codegen/nlp/nao_v5"``).
+        why: Why, in one sentence (with the command that makes it again, where there is one).
+    """
 
     path: str
     why: str
@@ -61,7 +63,15 @@ def _root(root: object) -> Path:
 
 
 def is_sweep_file(path: Path) -> bool:
-    """Whether a problem file is a sweep file (it names a ``base`` problem)."""
+    """Whether a problem file is a sweep file (it names a ``base`` problem).
+
+    Args:
+        path: A TOML file.
+
+    Returns:
+        True where its top-level table has a ``base`` key; False otherwise, and where it cannot be
+            read or is not TOML.
+    """
     import tomllib
 
     try:
@@ -71,7 +81,15 @@ def is_sweep_file(path: Path) -> bool:
 
 
 def problem_files(root: Path) -> tuple[list[Path], list[Path]]:
-    """(problem files, sweep files) of ``root/problems/``, sorted."""
+    """The problem files and the sweep files of a repository.
+
+    Args:
+        root: The repository's folder.
+
+    Returns:
+        ``(problem files, sweep files)``: the ``*.toml`` files of ``root/problems/``, sorted by
+            name, the sweep files (:func:`is_sweep_file`) apart.
+    """
     files = sorted((root / "problems").glob("*.toml"))
     sweeps = [f for f in files if is_sweep_file(f)]
     return [f for f in files if f not in sweeps], sweeps
@@ -116,7 +134,7 @@ def _check_results(root: Path, problem: Path) -> list[Stale]:
 
 
 def _check_sweep(root: Path, path: Path) -> list[Stale]:
-    from .sweep import PENDING, load_sweep, status
+    from ..sweep import PENDING, load_sweep, status
 
     sweep = load_sweep(path, root / "results")
     folder = sweep.folder(root / "results")
@@ -147,13 +165,26 @@ def _check_library(root: Path, sweep_rel: str, out_rel: str) -> list[Stale]:
 
 
 def check(root: object = ".") -> list[Stale]:
-    """What is stale in the repository at ``root`` (see the module docstring); empty when nothing is.
+    """What is stale in the repository at ``root``; nothing is run.
+
+    Stale are: a codegen folder whose manifest is not what the code generates for its model
+    today (:func:`naoopt.codegen.stale`, :func:`naoopt.optimise.kernel.sources.stale`); a results
+    folder without a ``summary.json``, or whose stored key differs from the key of its problem
+    file (:func:`naoopt.results.keys.problem_key`); a gait of it without a simulation, or with
+    the simulation of another plan or problem; a sweep point without a result of its key, a sweep
+    without its ``sweep.csv``; a gait library built from other points (or whose manifest names
+    none); a results folder with no problem or sweep file of its name.
 
     Args:
         root: The repository's folder (with ``problems/``, ``results/`` and ``codegen/``).
 
     Returns:
-        The stale things, codegen folders first, then results folders, sweeps and gait libraries.
+        The stale things, codegen folders first, then results folders, sweeps, gait libraries and
+            results folders without a problem file; empty when nothing is stale.
+
+    Raises:
+        InputError: ``root`` has no ``problems/`` folder, or a problem or sweep file is invalid
+            (:class:`~naoopt.gait.ProblemFileError`).
     """
     base = _root(root)
     problems, sweeps = problem_files(base)
@@ -175,16 +206,32 @@ def check(root: object = ".") -> list[Stale]:
 def regenerate(root: object = ".", everything: bool = False, progress: Callable[[str], None] = print) -> list[str]:
     """Regenerate what :func:`check` finds stale, or ``everything``; returns what was run.
 
+    In this order: the models' C sources and the optimiser's kernels (:data:`CODEGEN_MODELS`,
+    not compiled); ``naoopt optimise`` on each problem file and, where it succeeds,
+    ``naoopt simulate`` of its gaits (with the videos of :data:`VIDEOS`); ``naoopt sweep`` on
+    each sweep file; the export of each gait library (:data:`LIBRARIES`) that is stale or whose
+    sweep or check folders ran again; at every run, the copy of :data:`DOC_FIGURES` into
+    ``docs/img/`` (a missing figure is reported and its copy kept). A stale simulation runs its
+    problem's optimisation again too.
+
     Args:
-        root: The repository's folder.
+        root: The repository's folder (with ``problems/``).
         everything: Run every step, stale or not (sweeps from scratch: the earlier sweep folder is
             moved aside and put back if the run fails).
-        progress: Called with each progress line.
+        progress: Called with each progress line (the command being run, a missing figure).
+
+    Returns:
+        What was regenerated, as paths relative to ``root`` (``codegen/<model>``,
+            ``codegen/nlp/<model>``, ``results/<problem>``, ``results/<sweep>``, the gait library's
+            export folder), in the order it ran; the figures' copy is not listed.
+
+    Raises:
+        InputError: ``root`` has no ``problems/`` folder, or a problem or sweep file is invalid.
     """
-    from .export import accuracy, check_gaits, load_library, write_library
-    from .results.pipeline import run_optimise
-    from .simulate.pipeline import run_simulate
-    from .sweep import run_sweep
+    from ..export import accuracy, check_gaits, load_library, write_library
+    from ..results.folder import run_optimise
+    from ..simulate import run_simulate
+    from ..sweep import run_sweep
 
     base = _root(root)
     stale = {s.path.split("/sim_")[0] for s in check(base)}
@@ -250,4 +297,26 @@ def regenerate(root: object = ".", everything: bool = False, progress: Callable[
     return ran
 
 
-__all__ = ["CODEGEN_MODELS", "DOC_FIGURES", "LIBRARIES", "VIDEOS", "Stale", "check", "problem_files", "regenerate"]
+def command(args: argparse.Namespace) -> int:
+    if args.check:
+        stale = check(args.root)
+        for s in stale:
+            print(f"stale: {s}")
+        print(f"{len(stale)} stale" if stale else "nothing is stale")
+        return 1 if stale else 0
+    ran = regenerate(args.root, everything=args.all, progress=lambda line: print(line, flush=True))
+    print(f"regenerated {len(ran)}: " + ", ".join(ran) if ran else "nothing was stale (--all runs every step)")
+    return 0
+
+
+__all__ = [
+    "command",
+    "CODEGEN_MODELS",
+    "DOC_FIGURES",
+    "LIBRARIES",
+    "VIDEOS",
+    "Stale",
+    "check",
+    "problem_files",
+    "regenerate",
+]

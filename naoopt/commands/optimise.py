@@ -1,0 +1,91 @@
+"""``naoopt analyse``, ``optimise`` and ``compare``: a problem's results folder and its table."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+
+def analyse(args: argparse.Namespace) -> int:
+    import json
+
+    from ..results.folder import run_analyse
+
+    a, target = run_analyse(args.problem, args.out)
+    s = a.summary()
+    print(f"{a.problem.name} on {a.robot.name}: {a.problem.samples} samples over {a.gait.cycle_time} s")
+    print(
+        f"  energy {s['energy']:.4f} J per cycle, min ZMP margin {s['zmp']['min_margin'] * 1000:.2f} mm "
+        f"({s['zmp']['samples_outside']} samples outside), knees {s['knee']['min']:.3f}..{s['knee']['max']:.3f} rad"
+    )
+    summary = json.loads((target / "summary.json").read_text())
+    for key, title in (("preview", "preview control"), ("preview_multibody", "two-stage correction")):
+        if key in summary:
+            g = summary[key]
+            print(
+                f"  {title}: worst full-model ZMP error {g['zmp_error']['max'] * 1000:.2f} mm against the plan, "
+                f"min ZMP margin {g['zmp']['min_margin'] * 1000:.2f} mm, cost {g['cost']:.4f}"
+            )
+    print(f"  wrote {target}")
+    return 0
+
+
+def optimise(args: argparse.Namespace) -> int:
+    from ..results.compare import table
+    from ..results.folder import run_optimise
+
+    summary, target, ok = run_optimise(
+        args.problem,
+        args.out,
+        quiet=args.quiet,
+        jit=args.jit or None,
+        evaluator=args.evaluator,
+        verbose=args.verbose,
+        method=args.method,
+    )
+    print(table(summary))
+    if not ok:
+        print(f"naoopt: optimisation failed: {summary['solver']['status']}", file=sys.stderr)
+        for v in summary["violations"]:
+            print(
+                f"  {v['constraint']}: {v['samples']} samples, t = {v['from_t']:.3f}..{v['to_t']:.3f} s, "
+                f"by up to {v['max_by']:.3g}",
+                file=sys.stderr,
+            )
+        print(f"  the failed attempt is in {target}; earlier results are untouched", file=sys.stderr)
+        return 1
+    print(f"wrote {target}")
+    return 0
+
+
+def compare(args: argparse.Namespace) -> int:
+    import json
+    from pathlib import Path
+
+    from ..errors import InputError
+    from ..results.compare import table
+    from ..results.report import read_summary
+
+    if args.markdown:
+        from ..results.tables import markdown
+
+        print(markdown([Path(f) for f in args.folder]))
+        return 0
+    if len(args.folder) != 1:
+        raise InputError("folder", "one results folder (several only with --markdown)", " ".join(args.folder))
+    path = Path(args.folder[0]) / "summary.json"
+    if not path.is_file():
+        raise InputError("folder", "a results folder with a summary.json (from 'naoopt optimise')", str(args.folder[0]))
+    try:
+        summary = read_summary(path.parent)
+        print(table(summary))
+        if summary.get("simulation"):
+            from ..simulate.report import table as simulation_table
+
+            print(simulation_table(summary))
+    except (json.JSONDecodeError, KeyError, TypeError) as exc:
+        raise InputError("folder", f"a readable summary.json ({exc})", str(path)) from None
+    return 0
+
+
+__all__ = ["analyse", "compare", "optimise"]

@@ -1,0 +1,131 @@
+"""The side-by-side comparison of the gaits of a results folder (what ``naoopt compare`` prints)."""
+
+from __future__ import annotations
+
+from ..models import JOINT_NAMES
+
+
+def _g(x: float | None) -> str:
+    return "n/a" if x is None else f"{x:.3g}"
+
+
+#: The gaits a summary may hold, in the order they are shown: (summary key, column title).
+GAITS = (
+    ("baseline", "paper"),
+    ("preview", "preview"),
+    ("preview_multibody", "preview+mb"),
+    ("optimised", "optimised"),
+)
+TITLES = dict(GAITS)
+
+
+def table(summary: dict) -> str:
+    """The side-by-side comparison of the gaits of a results folder (``naoopt compare``).
+
+    Args:
+        summary: A results folder's ``summary.json``, as
+            :func:`~naoopt.results.report.read_summary` returns it (with its ``timing`` block).
+
+    Returns:
+        The text: a line naming the problem, the model, the samples and the solver's status,
+            iterations and wall time; then one column per gait the summary holds (the paper's first,
+            then ``preview``, ``preview+mb``, the optimised last) and a last column with the change
+            of the optimised gait against the paper's; rows of cost, energy (J), ZMP margin and
+            error (mm), hip height (m), stance knee (rad), speed over its limit, and per joint RMS
+            and peak torque (N m), peak speed over its limit and peak acceleration (rad/s^2); then a
+            note where the paper's gait exceeds a speed limit, what a gait cannot follow, and the
+            dense re-check's line. Without an optimised gait, a one-line message to run ``naoopt
+            optimise``.
+    """
+    if summary.get("optimised") is None:
+        return "no optimised gait in this folder: run 'naoopt optimise' on its problem"
+    gaits = [(k, title, summary[k]) for k, title in GAITS if summary.get(k) is not None]
+    b = summary["baseline"]
+    W = 11
+
+    def pct(x: float, y: float) -> str:
+        return f"{100 * (y - x) / x:+7.1f}%" if x else "    n/a"
+
+    def row(label: str, values: list[float | None], fmt: str = "11.4f", change: bool = True) -> str:
+        cells = "".join(f"{'n/a':>{W}s}" if v is None else f"{v:{fmt}}" for v in values)
+        tail = pct(values[0], values[-1]) if change and values[0] is not None and values[-1] is not None else ""
+        return f"{label:22s}{cells}{tail}"
+
+    def get(g: dict, *keys: str) -> float | None:
+        v: object = g
+        for k in keys:
+            if not isinstance(v, dict) or k not in v:
+                return None
+            v = v[k]
+        return None if v is None else float(v)  # type: ignore[arg-type]
+
+    def mm(x: float | None) -> float | None:
+        return None if x is None else 1e3 * x
+
+    def ratio(x: float | None, y: float | None) -> float | None:
+        return None if x is None or not y else x / y
+
+    sv = summary["solver"]
+    wall = ((summary.get("timing") or {}).get("solver") or {}).get("wall_time")
+    lines = [
+        f"{summary['problem']} on {summary['model']}: {summary['samples']} samples, solver {sv['status']} "
+        f"in {sv['iterations']} iterations" + ("" if wall is None else f", {wall:.2f} s"),
+        f"{'':22s}" + "".join(f"{t:>{W}s}" for _, t, _ in gaits) + f"{'change':>9s}",
+        row("cost (objective)", [get(g, "cost") for *_, g in gaits]),
+        row("energy |tau.qd| (J)", [get(g, "energy") for *_, g in gaits]),
+        row(
+            "min ZMP margin (mm)",
+            [None if (m := get(g, "zmp", "min_margin")) is None else m * 1e3 for *_, g in gaits],
+            "11.2f",
+            change=False,
+        ),
+        *(
+            [
+                row("ZMP error/plan max mm", [mm(get(g, "zmp_error", "max")) for *_, g in gaits], "11.2f", False),
+                row("ZMP error/plan RMS mm", [mm(get(g, "zmp_error", "rms")) for *_, g in gaits], "11.2f", False),
+            ]
+            if any(get(g, "zmp_error", "max") is not None for *_, g in gaits)
+            else []
+        ),
+        *(
+            [row("cost / preview's", [ratio(get(g, "cost"), pv_cost) for *_, g in gaits], "11.3f", False)]
+            if (pv_cost := get(summary.get("preview") or {}, "cost"))
+            else []
+        ),
+        row("hip height min (m)", [get(g, "hip_height", "min") for *_, g in gaits], change=False),
+        row("hip height max (m)", [get(g, "hip_height", "max") for *_, g in gaits], change=False),
+        row("stance knee min (rad)", [get(g, "stance_knee", "min") for *_, g in gaits], change=False),
+        row("peak speed / limit", [get(g, "peak_speed_ratio") for *_, g in gaits], "11.3f", change=False),
+        f"{'RMS torque (N m)':22s}",
+    ]
+    for j in JOINT_NAMES:
+        lines.append(row(f"  {j}", [get(g, "torque", j, "rms") for *_, g in gaits]))
+    lines.append(f"{'peak torque (N m)':22s}")
+    for j in JOINT_NAMES:
+        lines.append(row(f"  {j}", [get(g, "torque", j, "peak") for *_, g in gaits]))
+    lines.append(f"{'peak speed / limit':22s}")
+    for j in JOINT_NAMES:
+        lines.append(row(f"  {j}", [get(g, "speed", j, "ratio") for *_, g in gaits], "11.3f", change=False))
+    lines.append(f"{'peak |qdd| (rad/s^2)':22s}")
+    for j in JOINT_NAMES:
+        lines.append(row(f"  {j}", [get(g, "acceleration", j, "peak") for *_, g in gaits], "11.1f", change=False))
+    over = [t for k, t, g in gaits if k == "baseline" and (get(g, "peak_speed_ratio") or 0.0) > 1.0]
+    if over:
+        lines.append(
+            f"the paper's gait exceeds a speed limit ({b['peak_speed_joint']} at "
+            f"{get(b, 'peak_speed_ratio'):.2f}x): it stays the baseline, reported as it is"
+        )
+    for _, title, g in gaits:
+        if g.get("unreachable"):
+            lines.append(f"{title}: {g['unreachable']}")
+    v = summary["verification"]
+    lines.append(
+        f"verified at {v['samples']} samples: min ZMP margin {(v['min_zmp_margin'] or float('nan')) * 1e3:.2f} mm "
+        f"(required {v['required_zmp_margin'] * 1e3:.1f}), {v['samples_below_margin']} samples below it, "
+        f"torque excess {_g(v['max_torque_excess'])} N m, joint-limit excess {_g(v['max_joint_limit_excess'])} rad, "
+        f"speed excess {_g(v.get('max_speed_excess'))} rad/s, {v.get('samples_out_of_reach', 0)} samples out of reach"
+    )
+    return "\n".join(lines)
+
+
+__all__ = ["GAITS", "TITLES", "table"]
