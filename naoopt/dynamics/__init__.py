@@ -1,23 +1,8 @@
-"""Dynamics of NAO's legs in single support (Section 3.2, Eqs. 17-26), and the ZMP.
+"""Dynamics of NAO's legs (Section 3.2, Eqs. 17-26), the ZMP, and the closed chain of double support.
 
-Every function returns a ``casadi.Function`` with named inputs and outputs, built once per
-(model, support, options) and cached. Joint vectors are in ``robot.joint_names`` order with
-NAOqi's signs whatever the support; the re-rooting at the support sole is internal.
-
-``support`` is ``"r_sole"`` (the paper's case: the right sole fixed to the ground, the chain
-running up the right leg, across the hips and down the left leg, Eq. 18), ``"l_sole"``, or
-``None`` (the torso fixed, as a fixed-base URDF is rooted). The support frame is the world:
-z up, gravity ``-g`` along z, the ground the plane z = 0 of a sole.
-
-The motors' reflected rotor inertias (``robot.armature``, kg m^2) are in every function: each
-joint's torque gains ``armature * qdd`` and M its diagonal (the rotor spinning with its joint,
-gyroscopic coupling with the links left out, as in Pinocchio and MuJoCo); the ZMP, the CoM and
-the ground reaction are the links' (a rotor's reaction torque is internal to its link pair).
-
-``method="rnea"`` (default) is the recursive formulation: Newton-Euler for the torques, the
-composite rigid body algorithm for M; ``"lagrange"`` the
-paper's Lagrangian (Eq. 19) differentiated by CasADi, large and slow to compile, kept as the
-derivation and a cross-check.
+Every function returns a cached ``casadi.Function`` with named inputs and outputs. Joint vectors are
+in ``JOINT_NAMES`` order with NAOqi's signs whatever the ``support`` (a sole, or ``None``: the torso
+fixed); the support frame is the world, z up.
 
 Example:
     >>> import numpy as np
@@ -43,7 +28,11 @@ from .contact import frame_jacobian
 from .derivatives import rnea_derivatives
 from .rnea import G, Gravity, bodies, crba, rnea
 
+#: What a function can hold fixed to the ground: the right sole (the paper's single support, Eq. 18),
+#: the left sole, or ``None`` (the torso fixed, as a fixed-base URDF is rooted).
 SUPPORTS = ("r_sole", "l_sole", None)
+#: The formulations: the recursive Newton-Euler and composite rigid body algorithms (default), or
+#: the paper's Lagrangian (Eq. 19) differentiated by CasADi (large, a cross-check).
 METHODS = ("rnea", "lagrange")
 _OPTS = {"cse": True}
 
@@ -99,7 +88,33 @@ def _name(base: str, support: str | None, method: str) -> str:
 
 @cache
 def inverse(robot: Robot, support: str | None = "r_sole", method: str = "rnea", g: Gravity = G) -> ca.Function:
-    """Inverse dynamics, Eq. 25: ``q, qd, qdd`` (12 each) -> ``tau`` (12, N m)."""
+    """Inverse dynamics, Eq. 25: the joint torques of a motion in single support.
+
+    ``tau = M(q) qdd + C(q, qd) qd + B(q)``, each joint's ``armature * qdd`` included (the rotor
+    spinning with its joint, gyroscopic coupling with the links left out, as in Pinocchio and
+    MuJoCo).
+
+    Args:
+        robot: The model; it must have masses.
+        support: The frame fixed to the ground, the world frame (z up): ``"r_sole"`` (the paper's
+            case, Eq. 18), ``"l_sole"``, or ``None`` (the torso fixed).
+        method: ``"rnea"``: recursive Newton-Euler on the tree rooted at the support (what the
+            later stages evaluate and generate); ``"lagrange"``: the paper's Lagrangian (Eq. 19)
+            differentiated by CasADi, large and slow to compile, kept as a cross-check.
+        g: Gravity: its magnitude (m/s^2) along the support frame's -z (0: none), or a tuple of 3
+            numbers, the gravity vector in the support frame (m/s^2, z < 0: a sole on a slope).
+
+    Returns:
+        ``casadi.Function`` ``inverse_dynamics_<support>`` (``torso`` for ``None``; ``_lagrange``
+            appended for that method), cached per arguments. Inputs ``q`` (rad), ``qd`` (rad/s),
+            ``qdd`` (rad/s^2), shape (12,) each, in ``JOINT_NAMES`` order. Output ``tau`` (N m),
+            shape (12,).
+
+    Raises:
+        ModelError: ``robot`` is not a :class:`~naoopt.models.Robot`, or has no masses.
+        UnknownNameError: ``support`` or ``method`` is not one of :data:`SUPPORTS`, :data:`METHODS`.
+        InputError: ``g`` is neither a finite magnitude >= 0 nor a finite downward vector.
+    """
     _check(robot, support, method)
     q, qd, qdd, tau, *_ = _terms(robot, support, method, _gravity(g))
     return ca.Function(
@@ -111,20 +126,27 @@ def inverse(robot: Robot, support: str | None = "r_sole", method: str = "rnea", 
 def inverse_derivatives(
     robot: Robot, support: str | None = "r_sole", g: Gravity = G, method: str = "analytic"
 ) -> ca.Function:
-    """Partial derivatives of the inverse dynamics (for gradient-based optimisers).
+    """Partial derivatives of the inverse dynamics of Eq. 25 (for gradient-based optimisers).
 
     Args:
-        robot: The model.
-        support: ``"r_sole"``, ``"l_sole"`` or ``None`` (torso fixed).
-        g: Magnitude of gravity (m/s^2).
+        robot: The model; it must have masses.
+        support: ``"r_sole"``, ``"l_sole"`` or ``None`` (the torso fixed), as for :func:`inverse`.
+        g: Gravity: a magnitude (m/s^2) along the support frame's -z, or a tuple of 3 numbers, the
+            gravity vector in the support frame.
         method: ``"analytic"`` (default): Carpentier & Mansard's recursion in the world frame
-            (:mod:`naoopt.dynamics.derivatives`; 13,344 instructions for NAO V5 on a sole, against
-            20,187 for AD); ``"ad"``: reverse-mode AD of the Newton-Euler recursion (12 adjoint
-            sweeps), kept as a cross-check.
+            (:mod:`naoopt.dynamics.derivatives`, smaller than AD on a sole); ``"ad"``: reverse-mode
+            AD of the Newton-Euler recursion (12 adjoint sweeps), kept as a cross-check.
 
     Returns:
-        ``casadi.Function`` ``q, qd, qdd`` -> ``dtau`` (12 x 36: [d tau/d q, d tau/d qd, d tau/d qdd],
-        the last block being M).
+        ``casadi.Function`` ``inverse_derivatives_<support>`` (``_ad`` appended for AD), cached.
+            Inputs ``q`` (rad), ``qd`` (rad/s), ``qdd`` (rad/s^2), shape (12,) each. Output ``dtau``,
+            shape (12, 36): [d tau/d q (N m/rad), d tau/d qd (N m s/rad), d tau/d qdd (kg m^2)], the
+            last block being M with the armature on its diagonal.
+
+    Raises:
+        UnknownNameError: ``method``, or ``support``, is not a valid name.
+        ModelError: ``robot`` is not a model with masses.
+        InputError: ``g`` is not a valid gravity.
     """
     choice(method, "method", ("analytic", "ad"))
     fid = inverse(robot, support, "rnea", g)
@@ -140,7 +162,25 @@ def inverse_derivatives(
 
 @cache
 def mass_matrix(robot: Robot, support: str | None = "r_sole", method: str = "rnea") -> ca.Function:
-    """Joint-space inertia M(q) of Eq. 25: ``q`` -> ``M`` (12x12, kg m^2)."""
+    """The joint-space inertia matrix M(q) of Eq. 25.
+
+    By the composite rigid body algorithm (``"rnea"``) or as the Hessian of the kinetic energy in
+    qd (``"lagrange"``); the armature is on the diagonal.
+
+    Args:
+        robot: The model; it must have masses.
+        support: ``"r_sole"``, ``"l_sole"`` or ``None`` (the torso fixed), as for :func:`inverse`.
+        method: ``"rnea"`` or ``"lagrange"``, as for :func:`inverse`.
+
+    Returns:
+        ``casadi.Function`` ``mass_matrix_<support>``, cached. Input ``q`` (rad), shape (12,).
+            Output ``M`` (kg m^2), shape (12, 12), symmetric and positive definite, but only
+            semi-definite where a joint moves no inertia (the paper's swing ankle joints).
+
+    Raises:
+        ModelError: ``robot`` is not a model with masses.
+        UnknownNameError: ``support`` or ``method`` is not a valid name.
+    """
     _check(robot, support, method)
     q, _, _, _, M, _, _ = _terms(robot, support, method, G)
     return ca.Function(_name("mass_matrix", support, method), [q], [M], ["q"], ["M"], _OPTS)
@@ -148,7 +188,24 @@ def mass_matrix(robot: Robot, support: str | None = "r_sole", method: str = "rne
 
 @cache
 def bias(robot: Robot, support: str | None = "r_sole", method: str = "rnea") -> ca.Function:
-    """Coriolis and centrifugal torques C(q, qd) qd of Eq. 25: ``q, qd`` -> ``Cqd`` (12, N m)."""
+    """The Coriolis and centrifugal torques C(q, qd) qd of Eq. 25.
+
+    The inverse dynamics at zero acceleration without gravity (``"rnea"``), or
+    ``d/dq (dT/dqd) qd - dT/dq`` of the kinetic energy T (``"lagrange"``).
+
+    Args:
+        robot: The model; it must have masses.
+        support: ``"r_sole"``, ``"l_sole"`` or ``None`` (the torso fixed), as for :func:`inverse`.
+        method: ``"rnea"`` or ``"lagrange"``, as for :func:`inverse`.
+
+    Returns:
+        ``casadi.Function`` ``bias_<support>``, cached. Inputs ``q`` (rad), ``qd`` (rad/s), shape
+            (12,) each. Output ``Cqd`` (N m), shape (12,).
+
+    Raises:
+        ModelError: ``robot`` is not a model with masses.
+        UnknownNameError: ``support`` or ``method`` is not a valid name.
+    """
     _check(robot, support, method)
     q, qd, _, _, _, Cqd, _ = _terms(robot, support, method, G)
     return ca.Function(_name("bias", support, method), [q, qd], [Cqd], ["q", "qd"], ["Cqd"], _OPTS)
@@ -156,15 +213,41 @@ def bias(robot: Robot, support: str | None = "r_sole", method: str = "rnea") -> 
 
 @cache
 def gravity(robot: Robot, support: str | None = "r_sole", method: str = "rnea", g: Gravity = G) -> ca.Function:
-    """Gravity torques B(q) of Eq. 25: ``q`` -> ``B`` (12, N m)."""
+    """The gravity torques B(q) of Eq. 25 (the torques that hold a pose at rest).
+
+    Args:
+        robot: The model; it must have masses.
+        support: ``"r_sole"``, ``"l_sole"`` or ``None`` (the torso fixed), as for :func:`inverse`.
+        method: ``"rnea"`` or ``"lagrange"``, as for :func:`inverse`.
+        g: Gravity: a magnitude (m/s^2) along the support frame's -z, or a tuple of 3 numbers, the
+            gravity vector in the support frame.
+
+    Returns:
+        ``casadi.Function`` ``gravity_<support>``, cached. Input ``q`` (rad), shape (12,). Output
+            ``B`` (N m), shape (12,).
+
+    Raises:
+        ModelError: ``robot`` is not a model with masses.
+        UnknownNameError: ``support`` or ``method`` is not a valid name.
+        InputError: ``g`` is not a valid gravity.
+    """
     _check(robot, support, method)
     q, _, _, _, _, _, B = _terms(robot, support, method, _gravity(g))
     return ca.Function(_name("gravity", support, method), [q], [B], ["q"], ["B"], _OPTS)
 
 
 def cholesky_solve(A: ca.SX, b: ca.SX) -> ca.SX:
-    """Solve ``A x = b`` for a symmetric positive definite ``A`` by a symbolic Cholesky
-    factorisation (stable without pivoting for SPD matrices, unlike a symbolic QR)."""
+    """Solve ``A x = b`` for a symmetric positive definite ``A`` by a symbolic Cholesky factorisation.
+
+    Stable without pivoting for SPD matrices, unlike a symbolic QR.
+
+    Args:
+        A: Symmetric positive definite matrix (SX), shape (n, n); only its lower triangle is read.
+        b: Right-hand side (SX), shape (n,).
+
+    Returns:
+        x (SX), shape (n,).
+    """
     n = A.shape[0]
     L = [[ca.SX(0)] * n for _ in range(n)]
     for j in range(n):
@@ -183,15 +266,29 @@ def cholesky_solve(A: ca.SX, b: ca.SX) -> ca.SX:
 
 @cache
 def forward(robot: Robot, support: str | None = "r_sole", g: Gravity = G, armature: float = 0.0) -> ca.Function:
-    """Forward dynamics, Eq. 26: ``q, qd, tau`` -> ``qdd`` (12, rad/s^2).
+    """Forward dynamics, Eq. 26: the joint accelerations that torques produce.
 
     Solves ``(M + armature I) qdd = tau - C qd - B`` by a Cholesky factorisation (a linear
     solve, never an explicit inverse). M holds the model's own ``robot.armature``; ``armature``
-    (kg m^2) adds a further inertia to every joint (e.g. to regularise massless joints).
+    adds a further inertia to every joint (e.g. to regularise massless joints).
+
+    Args:
+        robot: The model; it must have masses.
+        support: ``"r_sole"``, ``"l_sole"`` or ``None`` (the torso fixed), as for :func:`inverse`.
+        g: Gravity: a magnitude (m/s^2) along the support frame's -z, or a tuple of 3 numbers, the
+            gravity vector in the support frame.
+        armature: A further inertia (kg m^2, >= 0) added to every joint's diagonal of M.
+
+    Returns:
+        ``casadi.Function`` ``forward_dynamics_<support>``, cached. Inputs ``q`` (rad), ``qd``
+            (rad/s), ``tau`` (N m), shape (12,) each. Output ``qdd`` (rad/s^2), shape (12,).
 
     Raises:
-        ModelError: Some joint moves no inertia in this support (the paper's model carries no
-            mass beyond its ankles, so its swing foot's joints are massless): M is singular.
+        ModelError: ``robot`` is not a model with masses, or some joint moves no inertia in this
+            support (the paper's model carries no mass beyond its ankles, so its swing foot's
+            joints are massless): M is singular; pass ``armature``.
+        UnknownNameError: ``support`` is not one of :data:`SUPPORTS`.
+        InputError: ``armature`` is negative or not finite, or ``g`` is not a valid gravity.
     """
     _check(robot, support)
     positive(armature, "armature", allow_zero=True)
@@ -213,12 +310,23 @@ def forward(robot: Robot, support: str | None = "r_sole", g: Gravity = G, armatu
 
 @cache
 def jacobian(robot: Robot, support: str | None = "r_sole") -> ca.Function:
-    """J_LJ of Eq. 24: the state vector r_s = (x1, y1, z1, ..., x_n, y_n, z_n, q) (Eq. 18) of the
-    bodies with mass, differentiated by q.
+    """The Jacobian J_LJ of Eq. 24: the state vector r_s of Eq. 18 differentiated by q.
+
+    ``r_s = (x1, y1, z1, ..., x_n, y_n, z_n, q)``: the CoMs of the n bodies with mass (or inertia),
+    in the tree's link order, then the 12 joint angles.
+
+    Args:
+        robot: The model; it must have masses.
+        support: ``"r_sole"``, ``"l_sole"`` or ``None`` (the torso fixed), as for :func:`inverse`.
 
     Returns:
-        ``casadi.Function`` ``q`` -> ``J`` ((3 n + 12) x 12; the paper's 27 x 12 for its 5 masses),
-        ``r`` (3 n: the CoM positions in the support frame, m).
+        ``casadi.Function`` ``jacobian_<support>``, cached. Input ``q`` (rad), shape (12,).
+            Outputs ``J``, shape (3 n + 12, 12) (m/rad above the identity; the paper's 27 x 12 for its
+            5 masses), and ``r`` (m), shape (3 n,): the CoM positions in the support frame.
+
+    Raises:
+        ModelError: ``robot`` is not a model with masses.
+        UnknownNameError: ``support`` is not one of :data:`SUPPORTS`.
     """
     _check(robot, support)
     q = ca.SX.sym("q", 12)
@@ -229,7 +337,20 @@ def jacobian(robot: Robot, support: str | None = "r_sole") -> ca.Function:
 
 @cache
 def com(robot: Robot, support: str | None = "r_sole") -> ca.Function:
-    """Centre of mass of all bodies: ``q`` -> ``com`` (3, m, support frame)."""
+    """The centre of mass of all bodies (the links'; the rotors are not separate bodies).
+
+    Args:
+        robot: The model; it must have masses.
+        support: ``"r_sole"``, ``"l_sole"`` or ``None`` (the torso fixed), as for :func:`inverse`.
+
+    Returns:
+        ``casadi.Function`` ``com_<support>``, cached. Input ``q`` (rad), shape (12,). Output
+            ``com`` (m), shape (3,), in the support frame.
+
+    Raises:
+        ModelError: ``robot`` is not a model with masses.
+        UnknownNameError: ``support`` is not one of :data:`SUPPORTS`.
+    """
     _check(robot, support)
     q = ca.SX.sym("q", 12)
     b = bodies(robot.tree(_root(support)), q)
@@ -244,11 +365,24 @@ def zmp(robot: Robot, support: str = "r_sole", g: Gravity = G) -> ca.Function:
     The ground must supply the wrench (f, n) that the recursion leaves at the support sole's
     origin; the ZMP is the point of the ground plane z = 0 about which its horizontal moment
     vanishes: ``x = -n_y / f_z``, ``y = n_x / f_z``. It needs no force distribution, so it is the
-    same in double support.
+    same in double support. The rotors' reaction torques are internal to their link pairs.
+
+    Args:
+        robot: The model; it must have masses.
+        support: ``"r_sole"`` or ``"l_sole"``: the sole whose frame is the world (z up).
+        g: Gravity, not 0: a magnitude (m/s^2) along the sole's -z, or a tuple of 3 numbers, the
+            gravity vector in the sole frame (the ZMP is then on the inclined ground plane z = 0).
 
     Returns:
-        ``casadi.Function`` ``q, qd, qdd`` -> ``zmp`` (2, m, in the ``support`` sole frame),
-        ``fz`` (vertical ground reaction, N: the motion lifts off where it is <= 0).
+        ``casadi.Function`` ``zmp_<support>``, cached. Inputs ``q`` (rad), ``qd`` (rad/s),
+            ``qdd`` (rad/s^2), shape (12,) each. Outputs ``zmp`` (m), shape (2,): x and y in the
+            support sole's frame; ``fz`` (N): the ground reaction along the sole's z, normal to the
+            ground (the motion lifts off where it is <= 0).
+
+    Raises:
+        ModelError: ``robot`` is not a model with masses.
+        UnknownNameError: ``support`` is not a sole.
+        InputError: ``g`` is 0 or not a valid gravity.
     """
     _check(robot, support)
     if support is None:
@@ -261,7 +395,26 @@ def zmp(robot: Robot, support: str = "r_sole", g: Gravity = G) -> ca.Function:
 
 @cache
 def energy(robot: Robot, support: str | None = "r_sole", g: Gravity = G) -> ca.Function:
-    """Kinetic and potential energy, Eq. 19: ``q, qd`` -> ``T``, ``V`` (J)."""
+    """The kinetic and potential energy of Eq. 19.
+
+    The links' kinetic energy (translation and rotation) plus the rotors' ``0.5 armature qd^2``;
+    the potential energy ``sum m g . c`` of the CoMs c is measured from the support frame's origin.
+
+    Args:
+        robot: The model; it must have masses.
+        support: ``"r_sole"``, ``"l_sole"`` or ``None`` (the torso fixed), as for :func:`inverse`.
+        g: Gravity: a magnitude (m/s^2) along the support frame's -z, or a tuple of 3 numbers, the
+            gravity vector in the support frame.
+
+    Returns:
+        ``casadi.Function`` ``energy_<support>``, cached. Inputs ``q`` (rad), ``qd`` (rad/s), shape
+            (12,) each. Outputs ``T`` and ``V`` (J), scalars.
+
+    Raises:
+        ModelError: ``robot`` is not a model with masses.
+        UnknownNameError: ``support`` is not one of :data:`SUPPORTS`.
+        InputError: ``g`` is not a valid gravity.
+    """
     _check(robot, support)
     q, qd = ca.SX.sym("q", 12), ca.SX.sym("qd", 12)
     T, V = lagrange.energies(robot, support, q, qd, _gravity(g))
@@ -275,9 +428,24 @@ def _other(support: str, frame: str, robot: Robot) -> None:
 
 @cache
 def contact_jacobian(robot: Robot, support: str = "r_sole", frame: str = "l_sole") -> ca.Function:
-    """The spatial velocity of ``frame`` in the support frame: ``q`` -> ``J`` (6 x 12; rows: the
-    origin's linear velocity, then the angular velocity, both in the support sole's axes, m/s and
-    rad/s per rad/s: Pinocchio's LOCAL_WORLD_ALIGNED frame Jacobian)."""
+    """The Jacobian of a frame's spatial velocity in the support frame (a second contact).
+
+    Pinocchio's LOCAL_WORLD_ALIGNED frame Jacobian: the frame origin's linear velocity, then the
+    angular velocity, both in the support sole's axes.
+
+    Args:
+        robot: The model; it must have masses.
+        support: ``"r_sole"`` or ``"l_sole"``: the sole fixed to the ground.
+        frame: Any frame of the model (the other sole by default), a joint's name or ``"torso"``.
+
+    Returns:
+        ``casadi.Function`` ``contact_jacobian_<frame>_<support>``, cached. Input ``q`` (rad),
+            shape (12,). Output ``J``, shape (6, 12): m/s and rad/s per rad/s.
+
+    Raises:
+        ModelError: ``robot`` is not a model with masses.
+        UnknownNameError: ``support`` is not a sole, or ``frame`` not a frame of the model.
+    """
     _check(robot, support)
     _other(support, frame, robot)
     q = ca.SX.sym("q", 12)
@@ -287,9 +455,27 @@ def contact_jacobian(robot: Robot, support: str = "r_sole", frame: str = "l_sole
 
 @cache
 def contact_wrench(robot: Robot, support: str = "r_sole", g: Gravity = G) -> ca.Function:
-    """The wrench the ground must supply to the whole body at the support sole (its single-support
-    reaction, or the sum over both soles in double support): ``q, qd, qdd`` -> ``f`` (3, N),
-    ``n`` (3, N m, about the support sole's origin), in the support frame."""
+    """The wrench the ground must supply to the whole body, at the support sole.
+
+    Its single-support reaction, or the sum over both soles in double support (what the recursion
+    leaves at its root).
+
+    Args:
+        robot: The model; it must have masses.
+        support: ``"r_sole"`` or ``"l_sole"``: the sole whose frame is the world.
+        g: Gravity: a magnitude (m/s^2) along the sole's -z, or a tuple of 3 numbers, the gravity
+            vector in the sole frame.
+
+    Returns:
+        ``casadi.Function`` ``contact_wrench_<support>``, cached. Inputs ``q`` (rad), ``qd``
+            (rad/s), ``qdd`` (rad/s^2), shape (12,) each. Outputs ``f`` (N), shape (3,), and ``n``
+            (N m), shape (3,), about the support sole's origin, both in the support frame.
+
+    Raises:
+        ModelError: ``robot`` is not a model with masses.
+        UnknownNameError: ``support`` is not a sole.
+        InputError: ``g`` is not a valid gravity.
+    """
     _check(robot, support)
     choice(support, "support", ("r_sole", "l_sole"))
     q, qd, qdd = _syms()
@@ -301,10 +487,30 @@ def contact_wrench(robot: Robot, support: str = "r_sole", g: Gravity = G) -> ca.
 
 @cache
 def inverse_with_contact(robot: Robot, support: str = "r_sole", frame: str = "l_sole", g: Gravity = G) -> ca.Function:
-    """Inverse dynamics of the closed chain: the support sole fixed, the ground exerting the wrench
-    ``w`` (6: force, then moment about the frame's origin, N and N m, in the support frame) on
-    ``frame``: ``q, qd, qdd, w`` -> ``tau`` = tau_support - J^T w (:mod:`naoopt.dynamics.contact`).
-    The motion must keep ``frame`` fixed too (both soles on the ground) for it to be the robot's."""
+    """Inverse dynamics of the closed chain of double support (the paper's future work (b)).
+
+    The support sole is fixed and the ground exerts a wrench ``w`` on ``frame``: by virtual work
+    ``tau = tau_support - J^T w``, J the :func:`contact_jacobian` of ``frame``. The motion must
+    keep ``frame`` fixed too (both soles on the ground) for it to be the robot's.
+
+    Args:
+        robot: The model; it must have masses.
+        support: ``"r_sole"`` or ``"l_sole"``: the sole fixed to the ground, the world frame.
+        frame: The frame the ground pushes on (the other sole by default).
+        g: Gravity: a magnitude (m/s^2) along the sole's -z, or a tuple of 3 numbers, the gravity
+            vector in the sole frame.
+
+    Returns:
+        ``casadi.Function`` ``inverse_dynamics_<support>_contact_<frame>``, cached. Inputs ``q``
+            (rad), ``qd`` (rad/s), ``qdd`` (rad/s^2), shape (12,) each, and ``w``, shape (6,): the
+            force (N), then the moment about ``frame``'s origin (N m), in the support frame. Output
+            ``tau`` (N m), shape (12,).
+
+    Raises:
+        ModelError: ``robot`` is not a model with masses.
+        UnknownNameError: ``support`` is not a sole, or ``frame`` not a frame of the model.
+        InputError: ``g`` is not a valid gravity.
+    """
     fid = inverse(robot, support, "rnea", g)
     _other(support, frame, robot)
     q, qd, qdd, w = (ca.SX.sym(n, k) for n, k in (("q", 12), ("qd", 12), ("qdd", 12), ("w", 6)))

@@ -1,11 +1,7 @@
-"""A second contact: the frame Jacobian of a sole in the support frame, and the torques of the
-closed chain when both soles are on the ground (double support, the paper's future work (b)).
+"""A second contact: the geometric Jacobian of a frame (the other sole) in the root frame.
 
-With the support sole fixed (the tree rooted there) and a wrench ``w = (f, n)`` that the ground
-exerts on another frame (the other sole), expressed in the support frame at that frame's
-origin, the joint torques are ``tau = tau_support(q, qd, qdd) - J(q)^T w``, where ``J`` maps qd
-to the frame's spatial velocity ``(v, omega)`` in the support frame (Pinocchio's
-LOCAL_WORLD_ALIGNED convention, linear part first): the principle of virtual work.
+With it, the torques of the closed chain of double support are ``tau = tau_support - J^T w``
+(:func:`naoopt.dynamics.inverse_with_contact`).
 """
 
 from __future__ import annotations
@@ -17,9 +13,21 @@ from ..models import Tree
 
 
 def frame_jacobian(tree: Tree, frame: str, q: ca.SX) -> ca.SX:
-    """6 x 12, the geometric Jacobian: for each joint k between the root and the frame, the
-    column (a_k x (p - o_k), a_k) with a_k its axis and o_k its origin in the root frame, p the
-    frame's origin; rows: the linear velocity of p, then the angular velocity, in the root frame."""
+    """The geometric Jacobian of a frame in the root frame (Pinocchio's LOCAL_WORLD_ALIGNED).
+
+    For each joint k between the root and the frame, the column is (a_k x (p - o_k), a_k), with
+    a_k its axis and o_k its origin in the root frame and p the frame's origin; the other columns
+    are 0.
+
+    Args:
+        tree: The rooted tree (its root frame is the support sole's).
+        frame: A key of ``tree.frames``.
+        q: Joint angles (rad), symbolic, shape (12,).
+
+    Returns:
+        The Jacobian (SX), shape (6, 12): the linear velocity of p (m/s per rad/s), then the angular
+            velocity (rad/s per rad/s), in the root frame.
+    """
     poses = link_poses(tree, q)
     index, _ = tree.frames[frame]
     p = frame_pose(tree, poses, frame)[:3, 3]

@@ -1,27 +1,7 @@
 """Analytical partial derivatives of the inverse dynamics, in CasADi SX.
 
-The algorithm of Carpentier & Mansard, *Analytical Derivatives of Rigid Body Dynamics
-Algorithms* (RSS 2018), written out for revolute joints: every spatial quantity is expressed
-in the root (world) frame at its origin, so that a change of ``q_j`` moves everything beyond
-joint j rigidly, ``d X / d q_j = S_j x X``, and the only non-rigid terms are those of the
-parent's velocity and acceleration. With (angular, linear) spatial vectors, ``S_j`` joint j's
-world axis, ``v``/``a`` the bodies' spatial velocities and accelerations (gravity as an upward
-root acceleration), ``Y``, ``Ydot``, ``H`` and ``F`` the composite (subtree) inertias, their time
-derivatives, momenta and forces, and ``psi_j = v_parent x S_j``,
-``psib_j = a_parent x S_j + v_parent x psi_j``:
-
-* for j an ancestor of i (or i itself), ``dtau_i/dq_j = S_i.(Y_i psib_j + D_i psi_j)`` and
-  ``dtau_i/dqd_j = S_i.(2 Y_i psi_j + D_i S_j)``;
-* for j a descendant of i, ``dtau_i/dq_j = S_i.(Y_j psib_j + D_j psi_j + S_j x* F_j)`` and
-  ``dtau_i/dqd_j = S_i.(2 Y_j psi_j + D_j S_j)``;
-* ``dtau/dqdd = M``, ``M_ij = S_i.Y_k S_j`` with k the deeper of i and j;
-
-where ``D_k x = Ydot_k x + x x* H_k`` (the derivative of the subtree's ``v x* Y v`` and of
-``Y (x x v)``). The transposed product ``S_i^T D_i`` is ``Ydot_i S_i - S_i x* H_i`` (``Ydot`` is
-symmetric, the cross term antisymmetric), so each entry is a few 6-vector dot products.
-
-It shares nothing with :mod:`.rnea` beyond the links' world poses and the skew matrix; the tests check it against
-Pinocchio's ``computeRNEADerivatives`` and against AD of the recursion.
+Carpentier & Mansard's algorithm (RSS 2018) written out for revolute joints, every spatial quantity
+in the root (world) frame; the formulas are on the documentation's Dynamics page.
 """
 
 from __future__ import annotations
@@ -101,14 +81,19 @@ def _sandwich(R: ca.SX, I: object) -> ca.SX:
 def rnea_derivatives(tree: Tree, q: ca.SX, qd: ca.SX, qdd: ca.SX, gravity: Gravity) -> tuple[ca.SX, ca.SX, ca.SX]:
     """``d tau/d q``, ``d tau/d qd`` and ``d tau/d qdd = M`` of the inverse dynamics (12 x 12 each).
 
+    Without the armature: :func:`naoopt.dynamics.inverse_derivatives` adds it to M.
+
     Args:
         tree: The rooted tree (its root frame is the world: z up, gravity along -z).
-        q, qd, qdd: Joint angles (rad), velocities (rad/s), accelerations (rad/s^2), 12 each.
-        gravity: Magnitude of gravity (m/s^2), or its vector in the root frame (see :func:`rnea.rnea`).
+        q: Joint angles (rad), symbolic, shape (12,).
+        qd: Joint velocities (rad/s), symbolic, shape (12,).
+        qdd: Joint accelerations (rad/s^2), symbolic, shape (12,).
+        gravity: Magnitude of gravity (m/s^2), or its vector in the root frame (see
+            :func:`naoopt.dynamics.rnea.rnea`).
 
     Returns:
         The three 12 x 12 blocks, rows and columns in the joint order of ``q`` (N m/rad,
-        N m s/rad, kg m^2).
+            N m s/rad, kg m^2).
     """
     n = len(tree.links)
     zero = ca.SX.zeros(3)

@@ -21,9 +21,16 @@ Gravity = float | tuple[float, float, float]
 
 
 def up(gravity: Gravity) -> ca.SX:
-    """The root's upward acceleration that stands for gravity: (0, 0, g) for a magnitude g along
-    the root's -z, or minus a gravity vector given in the root frame (a slope: m/s^2, 3 numbers, or
-    a symbolic 3-vector: the optimiser's per-model kernel takes it as an input)."""
+    """The root's upward acceleration that stands for gravity.
+
+    Args:
+        gravity: A magnitude g (m/s^2) along the root's -z, or a gravity vector in the root frame
+            (a slope: a tuple of 3 numbers, or a symbolic 3-vector: the optimiser's per-model
+            kernel takes it as an input).
+
+    Returns:
+        (0, 0, g) for a magnitude, else minus the gravity vector (SX, m/s^2, shape (3,)).
+    """
     if isinstance(gravity, ca.SX):
         return -gravity
     if isinstance(gravity, tuple):
@@ -44,14 +51,16 @@ def rnea(tree: Tree, q: ca.SX, qd: ca.SX, qdd: ca.SX, gravity: Gravity = G) -> t
 
     Args:
         tree: The rooted tree (its root frame is the world: z up, gravity along -z).
-        q, qd, qdd: Joint angles (rad), velocities (rad/s), accelerations (rad/s^2), 12 each.
+        q: Joint angles (rad), symbolic, shape (12,).
+        qd: Joint velocities (rad/s), symbolic, shape (12,).
+        qdd: Joint accelerations (rad/s^2), symbolic, shape (12,).
         gravity: Magnitude of gravity (m/s^2) along the root's -z, 0 for none, or the gravity
             vector in the root frame (3 numbers: a sole on a slope).
 
     Returns:
         ``tau`` (12, N m, in the joint order of ``q``), and the wrench the root must apply to
-        the tree: force ``f0`` (3, N) and moment ``n0`` about the root origin (3, N m), both in
-        the root frame (Eq. 25's T, and the ground reaction in single support).
+            the tree: force ``f0`` (3, N) and moment ``n0`` about the root origin (3, N m), both in
+            the root frame (Eq. 25's T, and the ground reaction in single support).
     """
     n = len(tree.links)
     Rs, ps, w, dw, a = [], [], [], [], []
@@ -94,7 +103,15 @@ def rnea(tree: Tree, q: ca.SX, qd: ca.SX, qdd: ca.SX, gravity: Gravity = G) -> t
 
 
 def poses(tree: Tree, q: ca.SX) -> list[tuple[ca.SX, ca.SX]]:
-    """Each link's frame in the root frame: (rotation (3x3), origin (3)), in link order."""
+    """Each link's frame in the root frame.
+
+    Args:
+        tree: The rooted tree.
+        q: Joint angles (rad), symbolic, shape (12,).
+
+    Returns:
+        Per link, in link order: (rotation (3x3), origin (3, m)), SX.
+    """
     out: list[tuple[ca.SX, ca.SX]] = []
     for link in tree.links:
         if link.parent < 0:
@@ -107,7 +124,16 @@ def poses(tree: Tree, q: ca.SX) -> list[tuple[ca.SX, ca.SX]]:
 
 
 def bodies(tree: Tree, q: ca.SX) -> list[tuple[float, ca.SX, ca.SX, np.ndarray]]:
-    """For each link with mass: (mass, CoM position (3), rotation (3x3) in the root frame, inertia)."""
+    """The links with mass (or inertia), in the root frame.
+
+    Args:
+        tree: The rooted tree.
+        q: Joint angles (rad), symbolic, shape (12,).
+
+    Returns:
+        Per such link: (mass (kg), CoM position (3, m), rotation (3x3), inertia about the CoM in
+            the link's axes (3x3, kg m^2)).
+    """
     out = []
     for link, (R, p) in zip(tree.links, poses(tree, q), strict=True):
         b = link.inertia
@@ -127,6 +153,14 @@ def crba(tree: Tree, q: ca.SX) -> ca.SX:
     mass m, first moment h = m c and inertia about the link origin I_o; column i of M is the
     moment about each ancestor's axis of the force ``I^c_i S_i`` that joint i's unit
     acceleration demands (Featherstone's CRBA, with 3x3 rotations instead of 6x6 transforms).
+    Without the armature: :func:`naoopt.dynamics.mass_matrix` adds it.
+
+    Args:
+        tree: The rooted tree.
+        q: Joint angles (rad), symbolic, shape (12,).
+
+    Returns:
+        M (SX), shape (12, 12), in the joint order of ``q``.
     """
     n = len(tree.links)
     R, p = [], []

@@ -1,17 +1,7 @@
 """``naoopt export library``: a gait library as C (a ``.c``/``.h`` pair using only libm, a Makefile,
 an example and a manifest), like the generated dynamics library.
 
-The ``.c`` file is the library's data (every gait's angles and spline moments, the grid or the
-triangles) followed by the interpolation code, ``src/gait_library.c`` shipped with the package.
-Public functions (prefix ``naoopt_<name>_``)::
-
-    int  angles(double step_length, double step_time, double phase, double q[12]);
-    int  angles_at_time(double step_length, double step_time, double t, double q[12]);
-    int  n_gaits(void);  int gait(int i, double* step_length, double* step_time);
-    const char* joint_name(int j);
-
-``angles`` returns 0 within the library, 1 when (step length, step time) lay outside it and the
-nearest gaits were used, -1 for a NaN argument (``q`` NaN).
+:func:`c_source` gives the texts, :func:`write_library` writes the folder.
 """
 
 from __future__ import annotations
@@ -67,7 +57,21 @@ def _describe(lib: GaitLibrary, acc: dict[str, object] | None) -> str:
 
 
 def c_source(lib: GaitLibrary, acc: dict[str, object] | None = None) -> tuple[str, str]:
-    """(the ``.c`` text, the ``.h`` text) of the library."""
+    """The C source and header of a gait library.
+
+    The ``.c`` file is the library's data (every gait's angles and spline moments, the grid or the
+    triangles) followed by the interpolation code, ``src/gait_library.c`` shipped with the
+    package; it needs only libm. The header declares the public functions, prefixed
+    ``naoopt_<name>_``: ``angles``, ``angles_at_time``, ``n_gaits``, ``gait`` and ``joint_name``.
+
+    Args:
+        lib: The library.
+        acc: Its accuracy (:func:`~naoopt.export.library.accuracy`), quoted in both files' head
+            comment; None: not quoted.
+
+    Returns:
+        ``(source, header)``: the texts of ``naoopt_<name>.c`` and ``naoopt_<name>.h``.
+    """
     base = f"naoopt_{c_name(lib.name)}"
     guard = base.upper() + "_H"
     about = "\n".join(f" * {line}" for line in _describe(lib, acc).splitlines())
@@ -160,7 +164,23 @@ int main(void) {{
 
 
 def write_library(lib: GaitLibrary, out: object, acc: dict[str, object] | None = None) -> Path:
-    """Write the library's C files, Makefile, example and ``manifest.json`` into ``out`` (atomically)."""
+    """Write the library's C files, Makefile, example and ``manifest.json`` into ``out`` (atomically).
+
+    Args:
+        lib: The library.
+        out: The folder to write (e.g. ``codegen/<library>/``): a new one, or one an earlier
+            export wrote, which is replaced.
+        acc: Its accuracy (:func:`~naoopt.export.library.accuracy`), quoted in the C files and
+            recorded in the manifest; None: not measured.
+
+    Returns:
+        The folder written: ``naoopt_<name>.c`` and ``.h`` (:func:`c_source`), a ``Makefile`` (a
+        static and a shared library, the example), ``example.c`` and ``manifest.json`` (the
+        symbols, joints, grid, gaits, the accuracy and each gait's sweep point key).
+
+    Raises:
+        InputError: ``out`` exists and was not written by ``naoopt export library``.
+    """
     base = f"naoopt_{c_name(lib.name)}"
     source, header = c_source(lib, acc)
     manifest = {

@@ -1,14 +1,9 @@
 """A gait library: the joint angles of a sweep's optimised gaits, interpolated in (step length, step
 time, phase).
 
-Every solved point of a sweep over ``gait.step_length`` x ``gait.step_time`` contributes its 12 joint
-angles on its uniform phase grid (phase = t / T_cycle, one cycle = two steps, 0 at the start of the
-right foot's stance). In phase the angles are a periodic cubic spline through those samples (C2,
-exact at the samples); between the gaits they are blended bilinearly over the grid of step lengths
-and times when every grid point was solved, or barycentrically over a triangulation of the solved
-points when some failed. Outside the library's range the nearest gaits are used (flagged).
-:meth:`GaitLibrary.angles` is the reference the generated C (:mod:`~naoopt.export.c_library`)
-reproduces.
+:func:`load_library` reads a sweep's solved gaits into a :class:`GaitLibrary`, periodic cubic in
+phase and blended over the step lengths and times; :func:`accuracy` measures it against gaits
+optimised exactly between them.
 """
 
 from __future__ import annotations
@@ -28,8 +23,16 @@ AXES = ("gait.step_length", "gait.step_time")
 
 @dataclass(frozen=True)
 class Gait:
-    """One optimised gait: its step length (m) and time (s), and its joint angles ``q`` (n x 12,
-    rad) at the times ``t`` (s, uniform over one cycle from 0)."""
+    """One optimised gait: its step length and time, and its joint angles over one cycle.
+
+    Attributes:
+        name: The gait's name: its results folder's name (a sweep point's name).
+        step_length: Step length (m).
+        step_time: Step time (s); a cycle (two steps) is twice as long.
+        t: Sample times (n, s), uniform over one cycle from 0.
+        q: Joint angles at ``t`` (n x 12, rad, NAOqi joint order).
+        folder: The results folder it was read from ("" if none).
+    """
 
     name: str
     step_length: float
@@ -40,7 +43,21 @@ class Gait:
 
 
 def read_gait(folder: object, gait: str = "optimised") -> Gait:
-    """A results folder's gait (``optimised.csv`` or ``baseline.csv``, and ``summary.json``)."""
+    """A results folder's gait, from its CSV and ``summary.json``.
+
+    Args:
+        folder: A results folder written by ``naoopt optimise`` (``results/<problem>/``), or a
+            sweep point's folder.
+        gait: ``optimised`` or ``baseline``: the CSV read.
+
+    Returns:
+        The gait, named for the folder, its step length and time from ``summary.json -> gait``.
+
+    Raises:
+        InputError: ``gait`` is neither, the CSV or ``summary.json`` is missing, the CSV lacks the
+            columns ``t`` and ``q_<joint>`` or holds other than numbers, or it is not sampled
+            uniformly over one cycle from t = 0 (at least 4 samples).
+    """
     f = Path(str(folder))
     path = f / f"{gait}.csv"
     if gait not in ("optimised", "baseline") or not path.is_file() or not (f / "summary.json").is_file():
@@ -87,7 +104,8 @@ class GaitLibrary:
         name: The library's name (the sweep's).
         model: The robot model of its gaits.
         gaits: The solved gaits (nodes), in the sweep's order.
-        lengths, times: The grid's step lengths (m) and times (s), sorted.
+        lengths: The grid's step lengths (m), sorted.
+        times: The grid's step times (s), sorted.
         grid: Every grid point is a node (bilinear blending); else ``triangles`` are used.
         triangles: Node indices (k x 3) of a Delaunay triangulation in normalised coordinates.
         missing: The grid points that are not nodes (failed or unsolved), by name.
@@ -113,12 +131,34 @@ class GaitLibrary:
         return np.array([periodic_moments(g.q) for g in self.gaits])
 
     def normalised(self, step_length: float, step_time: float) -> np.ndarray:
-        """(L, T) scaled to the library's range: [0, 1] x [0, 1]."""
+        """A step length and time scaled to the library's range, [0, 1] x [0, 1].
+
+        Args:
+            step_length: Step length L (m).
+            step_time: Step time T (s).
+
+        Returns:
+            ``[(L - L_min) / (L_max - L_min), (T - T_min) / (T_max - T_min)]`` over :attr:`lengths`
+            and :attr:`times` (outside [0, 1] outside the range).
+        """
         (l0, l1), (t0, t1) = (self.lengths[0], self.lengths[-1]), (self.times[0], self.times[-1])
         return np.array([(step_length - l0) / (l1 - l0), (step_time - t0) / (t1 - t0)])
 
     def weights(self, step_length: float, step_time: float) -> tuple[np.ndarray, bool]:
-        """The nodes' blending weights at (L, T) and whether (L, T) lies within the library."""
+        """The nodes' blending weights at a step length and time.
+
+        On a grid, the bilinear weights of the four corners of the cell that holds (L, T)
+        (clamped to the grid's edge outside it); else the barycentric weights of
+        :meth:`barycentric`'s triangle.
+
+        Args:
+            step_length: Step length L (m).
+            step_time: Step time T (s).
+
+        Returns:
+            ``(weights, inside)``: a weight for each node of :attr:`gaits` (summing to 1), and
+            whether (L, T) lies within the library.
+        """
         w = np.zeros(len(self.gaits))
         if self.grid:
             (i, s, in_l), (j, r, in_t) = _cell(self.lengths, step_length), _cell(self.times, step_time)
@@ -133,8 +173,20 @@ class GaitLibrary:
         return w, inside
 
     def barycentric(self, step_length: float, step_time: float) -> tuple[np.ndarray, int, bool]:
-        """(weights of the triangle's 3 nodes, triangle, inside): the triangle with the largest
-        smallest coordinate; outside every triangle its negative coordinates are clipped to 0."""
+        """The barycentric coordinates of a step length and time in the library's triangulation.
+
+        The triangle chosen is the one whose smallest coordinate is largest (computed in
+        :meth:`normalised` coordinates); outside every triangle its negative coordinates are
+        clipped to 0 and the others scaled to sum to 1.
+
+        Args:
+            step_length: Step length L (m).
+            step_time: Step time T (s).
+
+        Returns:
+            ``(weights, triangle, inside)``: the weights of the triangle's 3 nodes, its index
+            into :attr:`triangles`, and whether (L, T) lies in it.
+        """
         x = self.normalised(step_length, step_time)
         p = np.array([self.normalised(g.step_length, g.step_time) for g in self.gaits])
         best, best_lam = -1, np.zeros(3)
@@ -154,8 +206,21 @@ class GaitLibrary:
         return best_lam, best, bool(inside)
 
     def angles(self, step_length: float, step_time: float, phase: float) -> tuple[np.ndarray, bool]:
-        """The 12 joint angles (rad, NAOqi order) at (L (m), T (s), phase (cycles)), and whether
-        (L, T) lies within the library (else the nearest gaits were used)."""
+        """The library's joint angles at a step length, step time and phase.
+
+        Each node's periodic cubic spline in phase, blended with the :meth:`weights` at (L, T).
+        This is the reference the generated C (:mod:`~naoopt.export.c_library`) reproduces.
+
+        Args:
+            step_length: Step length L (m).
+            step_time: Step time T (s).
+            phase: Phase in cycles (one cycle = two steps; 0 where the right foot's stance
+                begins; wrapped to [0, 1)).
+
+        Returns:
+            ``(q, inside)``: the 12 joint angles (rad, NAOqi order), and whether (L, T) lies
+            within the library (else the nearest gaits were used).
+        """
         w, inside = self.weights(step_length, step_time)
         m = self.moments
         q = np.zeros(12)
@@ -182,8 +247,26 @@ def _inverse(e1: np.ndarray, e2: np.ndarray) -> np.ndarray:
 
 
 def load_library(sweep_folder: object, exclude: tuple[str, ...] = ()) -> GaitLibrary:
-    """The library of a sweep folder (``naoopt sweep`` over ``gait.step_length`` and ``gait.step_time``):
-    its solved points (less ``exclude``, by name) as nodes."""
+    """The gait library of a sweep's results folder: its solved points as nodes.
+
+    Args:
+        sweep_folder: A sweep's results folder written by ``naoopt sweep`` over exactly
+            ``gait.step_length`` and ``gait.step_time`` (``results/<sweep>/``, with ``sweep.json``
+            and ``sweep.csv``).
+        exclude: Points left out of the library, by name (they count as missing).
+
+    Returns:
+        The library. Its step lengths and times are the sweep grid's values and the solved
+        gaits'; it blends bilinearly when every grid point is a node (two values or more on each
+        axis), else over a Delaunay triangulation of the nodes in :meth:`GaitLibrary.normalised`
+        coordinates.
+
+    Raises:
+        InputError: The folder lacks a readable ``sweep.json`` or ``sweep.csv``, its axes are not
+            exactly the two, fewer than 3 points are solved, the gaits differ in sample count, the
+            solved points lie on one line, or a point's folder holds no readable gait
+            (:func:`read_gait`).
+    """
     from ..sweep import SOLVED, read_table
 
     folder = Path(str(sweep_folder))
@@ -226,9 +309,21 @@ def load_library(sweep_folder: object, exclude: tuple[str, ...] = ()) -> GaitLib
 
 
 def accuracy(lib: GaitLibrary, checks: list[Gait]) -> dict[str, object]:
-    """The library against exactly optimised gaits at held-out (L, T): per gait and overall, the
-    largest and RMS angle difference (rad) over its samples and joints; and the phase spline's own
-    error, estimated by fitting every other sample and comparing at the others (an upper bound)."""
+    """The library against exactly optimised gaits at held-out step lengths and times.
+
+    Args:
+        lib: The library.
+        checks: Exactly optimised gaits, e.g. between the library's (:func:`check_gaits`).
+
+    Returns:
+        ``checks``: per gait, its ``gait`` name, ``step_length``, ``step_time``, ``inside``, and the
+        largest (``max_error``) and RMS (``rms_error``) angle difference (rad) over its samples
+        and joints, with the ``joint`` and ``phase`` of the largest; ``max_error`` and
+        ``rms_error`` over every check (None without checks); ``phase_error_half_samples``: the
+        phase spline's own error (rad), the largest difference at the skipped samples of each
+        library gait's spline fitted to every other sample (an upper bound; None if no gait has
+        an even sample count).
+    """
     per = []
     for g in checks:
         interp = np.array([lib.angles(g.step_length, g.step_time, t / (2 * g.step_time))[0] for t in g.t])
@@ -262,8 +357,18 @@ def accuracy(lib: GaitLibrary, checks: list[Gait]) -> dict[str, object]:
 
 
 def check_gaits(folders: list[object]) -> list[Gait]:
-    """Exactly optimised gaits to check a library against: every solved point of each sweep folder
-    (with a ``sweep.csv``), or the gait of each results folder."""
+    """Exactly optimised gaits to check a library against.
+
+    Args:
+        folders: Sweep results folders (with a ``sweep.csv``: every solved point's optimised
+            gait) or results folders written by ``naoopt optimise`` (their optimised gait).
+
+    Returns:
+        The gaits, in the folders' order.
+
+    Raises:
+        InputError: A folder holds no readable optimised gait (:func:`read_gait`).
+    """
     from ..sweep import SOLVED, read_table
 
     gaits = []

@@ -1,16 +1,7 @@
 """``naoopt export naoqi``: a gait as the arguments of NAOqi's ``ALMotion.angleInterpolation``.
 
-The JSON file holds ``names`` (NAOqi joint names), ``angleLists`` (rad, one list a joint) and
-``timeLists`` (s, one list a joint, strictly increasing from the first key's time) for
-``angleInterpolation(names, angleLists, timeLists, isAbsolute=True)``, with what they came from.
-The gait's samples are the keys, over ``cycles`` cycles and closed by the first sample again (the
-motion ends where a cycle starts); the first key comes ``lead_in`` seconds after the call, the
-time the robot has to move from where it stands to the gait's first posture.
-
-NAO's two HipYawPitch joints are one motor (NAOqi drives RHipYawPitch from LHipYawPitch), so only
-``LHipYawPitch`` is listed; the export refuses a gait whose two hip yaw-pitch angles differ. A
-small player script, ``play_naoqi.py``, is written beside the file: it plays it on a robot with the
-NAOqi Python SDK (not a dependency of this project) or checks it with ``--dry-run``.
+:func:`naoqi_data` gives the arguments (``names``, ``angleLists``, ``timeLists``) of a results
+folder's gait; :func:`export_naoqi` writes them as JSON with a player script, ``play_naoqi.py``.
 """
 
 from __future__ import annotations
@@ -33,7 +24,30 @@ PLAYER = "play_naoqi.py"
 
 
 def naoqi_data(folder: object, gait: str = "optimised", cycles: int = 1, lead_in: float = 1.0) -> dict[str, object]:
-    """The ``angleInterpolation`` arguments of a results folder's gait (see the module's docstring)."""
+    """The ``angleInterpolation`` arguments of a results folder's gait.
+
+    The gait's samples are the keys, over ``cycles`` cycles and closed by the first sample again
+    (the motion ends where a cycle starts): key i is sample i mod n at ``lead_in + i * cycle / n``
+    seconds after the call. ``RHipYawPitch`` is left out (NAOqi drives it from ``LHipYawPitch``).
+
+    Args:
+        folder: A results folder written by ``naoopt optimise`` (``results/<problem>/``).
+        gait: ``optimised`` or ``baseline``.
+        cycles: Gait cycles (two steps each) to play, an integer >= 1.
+        lead_in: Seconds from the call to the first key (> 0): the time the robot has to move
+            from where it stands to the gait's first posture.
+
+    Returns:
+        ``names`` (NAOqi joint names), ``angleLists`` (rad, one list a joint) and ``timeLists``
+        (s, one list a joint), ``isAbsolute`` (True) and ``call``, with what they came from:
+        ``source``, ``gait``, ``cycles``, ``cycle_time`` (s), ``step_length`` (m), ``step_time``
+        (s), ``samples_per_cycle``, ``lead_in`` (s) and a ``note``.
+
+    Raises:
+        InputError: ``cycles`` or ``lead_in`` is invalid (named ``--cycles``, ``--lead-in``), the
+            folder holds no readable gait (:func:`~naoopt.export.library.read_gait`), or the
+            gait's two HipYawPitch angles differ (NAO has one motor for both).
+    """
     if isinstance(cycles, bool) or not isinstance(cycles, int) or cycles < 1:
         raise InputError("--cycles", "an integer >= 1", repr(cycles))
     if not isinstance(lead_in, int | float) or not np.isfinite(lead_in) or lead_in <= 0:
@@ -84,7 +98,24 @@ def _write(path: Path, text: str, mode: int) -> None:
 
 
 def export_naoqi(folder: object, out: object, gait: str = "optimised", cycles: int = 1, lead_in: float = 1.0) -> Path:
-    """Write the gait's ``angleInterpolation`` file ``out`` and ``play_naoqi.py`` beside it (atomically)."""
+    """Write the gait's ``angleInterpolation`` file ``out`` and ``play_naoqi.py`` beside it (atomically).
+
+    The player plays the file on a robot with the NAOqi Python SDK (not a dependency of this
+    project) or checks it with ``--dry-run``.
+
+    Args:
+        folder: A results folder written by ``naoopt optimise`` (``results/<problem>/``).
+        out: The JSON file to write (``.json``); its folder is created if needed.
+        gait: ``optimised`` or ``baseline``.
+        cycles: Gait cycles (two steps each) to play, an integer >= 1.
+        lead_in: Seconds from the call to the first key (> 0).
+
+    Returns:
+        ``out``, holding :func:`naoqi_data`'s arguments.
+
+    Raises:
+        InputError: As :func:`naoqi_data`, or ``out`` does not end in ``.json``.
+    """
     data = naoqi_data(folder, gait, cycles, lead_in)
     target = Path(str(out))
     if target.suffix != ".json":

@@ -1,12 +1,6 @@
-"""The gait stage: splines (Eqs. 1-5, A.1-A.2), world trajectories, problem files, support
-polygons, and a gait put through the model (joint motion, torques, ZMP).
-
-Modules, in the order data flows: :mod:`~naoopt.gait.splines` -> :mod:`~naoopt.gait.trajectories`
--> :mod:`~naoopt.gait.support` -> :mod:`~naoopt.gait.problem` -> :mod:`~naoopt.gait.motion` (the
-symbolic map from a gait to joint motion) -> :mod:`~naoopt.gait.analysis`;
-the preview-control baseline: :mod:`~naoopt.gait.preview` (the cart-table controller) ->
-:mod:`~naoopt.gait.hips` (a torso through samples, the hip placement) ->
-:mod:`~naoopt.gait.preview_gait` (the gait and its two-stage correction).
+"""The gait stage: the paper's splines (Eqs. 1-5, A.1-A.2), world trajectories, support polygons,
+problem files, a gait put through the model (joint motion, torques, ZMP), and the preview-control
+baseline. The order of its modules is on the documentation's Package layout page.
 """
 
 from __future__ import annotations

@@ -1,12 +1,6 @@
-"""A gait through the model: joint motion by the closed-form IK, torques and ZMP (Sections 2, 4).
-
-The joint angles are a CasADi expression of time (splines -> torso and sole poses -> IK), so
-their velocities and accelerations are exact (AD); the paper's numerical differentiation of the
-sampled angles is computed beside them. The paper computes each step in single support on the
-stance foot (right in step 0, left in step 1): so do the torques here; samples where the swing
-foot still rests are named ``double``. The ZMP is independent of how the reaction is shared, so
-it is exact in both phases; it is checked against the stance sole (single) or the hull of both
-soles (double support).
+"""A gait through the model (Sections 2, 4): :func:`analyse` samples the joint motion (closed-form IK,
+exact derivatives by AD), the torques, the ZMP and its margin, and checks that the model can follow
+it; :class:`Analysis` holds the samples and their summary.
 """
 
 from __future__ import annotations
@@ -31,7 +25,19 @@ from .trajectories import GaitParameters
 
 @dataclass(frozen=True)
 class Analysis:
-    """A gait sampled through the model; arrays are (samples, ...) in SI units."""
+    """A gait sampled through the model; arrays are (samples, ...) in SI units.
+
+    Attributes:
+        problem: The problem (its support polygon, contact and knee margin are read).
+        robot: The model the gait went through.
+        gait: The gait sampled.
+        data: The samples by name: ``t`` (s) and every output of
+            :func:`~naoopt.gait.motion_function` (``q``, ``qd``, ``qdd``, ``tau``, ``zmp``, ...),
+            ``tau`` being the double-support split's torques where both feet are down (the
+            single-support reading kept as ``tau_stance``), and ``wrench_stance``,
+            ``wrench_other`` (6 each: each sole's ground wrench at its origin, stance sole's
+            axes), ``split_infeasible``, ``split_off_schedule`` (bool).
+    """
 
     problem: Problem
     robot: Robot
@@ -81,7 +87,22 @@ class Analysis:
         )
 
     def summary(self) -> dict[str, object]:
-        """Per-joint RMS and peak torque, energy, ZMP margins, and the checks of the motion."""
+        """The gait's figures and the checks of its motion, as ``summary.json`` stores them.
+
+        Returns:
+            By key: ``problem``, ``model``, ``samples``, ``cycle_time`` (s); ``torque``: per joint
+                its ``rms`` and ``peak`` (N m); ``energy``: the integral of ``|tau . qd|`` (J);
+                ``zmp``: ``min_margin``, ``peak_violation`` (m) and ``samples_outside``;
+                ``min_vertical_reaction`` (N); ``knee``, ``stance_knee``, ``hip_height``: ``min`` and
+                ``max`` (rad, rad, m above the stance sole); ``speed``: per joint ``peak``, ``limit``,
+                ``ratio`` (rad/s; ``None`` without a limit) and ``t_peak`` (s); ``peak_speed_ratio``
+                and ``peak_speed_joint``; ``acceleration``: per joint ``peak`` (rad/s^2);
+                ``max_coupled_ik_residual`` (rad); ``min_reach`` (m);
+                ``ad_vs_numerical_differentiation``: for ``qd`` and ``qdd`` the largest difference,
+                and the largest away from the breakpoints; ``double_support``: ``mode``,
+                ``samples``, ``infeasible_samples``, ``off_schedule_samples`` and
+                ``max_torque_step`` (N m, the largest change of a torque between samples).
+        """
         d, dt = self.data, self.t[1] - self.t[0]
         tau = d["tau"]
         near = self.near_breakpoints()
@@ -164,7 +185,12 @@ class Analysis:
         return out
 
     def near_breakpoints(self) -> np.ndarray:
-        """Samples within one step of a spline breakpoint (where the published pieces kink)."""
+        """The samples next to a spline breakpoint, where the published pieces kink.
+
+        Returns:
+            A bool per sample, shape (samples,): True within one sample interval of a breakpoint
+                (0, t2, t3 of either step, or the cycle's end).
+        """
         T, dt = self.gait.step_time, self.t[1] - self.t[0]
         bps = np.array([b + k * T for k in (0, 1) for b in (0.0, self.gait.t2, self.gait.t3)] + [2 * T])
         return np.min(np.abs(self.t[:, None] - bps[None, :]), axis=1) <= 1.0001 * dt
@@ -183,6 +209,14 @@ def analyse(
 ) -> Analysis:
     """Sample the problem's gait through its model and check that the model can follow it.
 
+    The joint angles are a CasADi expression of time (splines -> torso and sole poses -> IK), so
+    their velocities and accelerations are exact (AD); the paper's numerical differentiation is
+    :attr:`Analysis.numerical`. As the paper computes them, the torques are single support on the
+    stance foot (right in step 0, left in step 1); with ``[gait] double_support = "split"`` (the
+    default) the double-support samples' ground wrench is then shared between the soles
+    (:mod:`naoopt.gait.double_support`). The ZMP does not depend on that share, so it is exact in
+    both phases; its margin is to the stance sole (single) or the hull of both soles (double).
+
     Args:
         problem: The problem (model, gait, samples, support polygon, knee margin).
         robot: Override the problem's model.
@@ -195,6 +229,9 @@ def analyse(
             parameters as ``hips`` (the optimiser's free feet).
         weights: The joint weights (12) of the double-support split's squared torques (default 1).
         limits: The torque limits (12, N m) the split holds (default the model's).
+
+    Returns:
+        The samples at ``t_i = i T_cycle / n`` and their summary.
 
     Raises:
         UnreachableError: At some sample a sole is out of reach, a knee is bent less than the
@@ -218,8 +255,21 @@ def sample_motion(
     hips: tuple[Callable[[ca.SX, ca.SX], ca.SX], np.ndarray] | None = None,
     swing: Callable[[ca.SX, ca.SX], ca.SX] | None = None,
 ) -> dict[str, np.ndarray]:
-    """The outputs of :func:`motion_function` at the samples of :func:`analyse` (``t`` added),
-    before any check or double-support split (arrays (samples, ...))."""
+    """The outputs of :func:`motion_function` at the samples of :func:`analyse`.
+
+    Before any check or double-support split.
+
+    Args:
+        problem: The problem (its sample count and ground are read).
+        robot: The model.
+        gait: The gait.
+        samples: Override the problem's sample count.
+        hips: ``(fn, p)``: a torso trajectory and its parameters, as for :func:`analyse`.
+        swing: The swing sole ``fn(t, p)``, as for :func:`analyse`.
+
+    Returns:
+        Every output of the motion function by name, arrays (samples, ...), and ``t`` (s).
+    """
     n = samples or problem.samples
     t = np.arange(n) * gait.cycle_time / n
     ground = problem.ground or Ground()
@@ -262,7 +312,21 @@ def _split_double_support(
 
 
 def check_reachable(robot: Robot, problem: Problem, data: dict[str, np.ndarray]) -> None:
-    """Raise :class:`UnreachableError` naming the first sample and constraint that fails."""
+    """Check that the model can follow sampled gait motion.
+
+    At every sample: each sole within reach; where both are, each knee bent at least the problem's
+    ``knee_margin`` and every joint within its limits (to 1e-12 rad).
+
+    Args:
+        robot: The model (its joint limits are read).
+        problem: The problem (its name and ``knee_margin``).
+        data: The samples, as :func:`sample_motion` returns them (``t``, ``q``, ``reach``).
+
+    Raises:
+        UnreachableError: Some sample fails; the message names the first time and constraint and
+            counts the violations and the samples; ``details`` holds ``time``, ``constraint`` and
+            ``count``.
+    """
     t, q = data["t"], data["q"]
     fails: list[tuple[float, str]] = []
     for i, ti in enumerate(t):

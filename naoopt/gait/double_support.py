@@ -1,28 +1,8 @@
 """Double support: the ground wrench shared between the two soles (the paper's future work (b)).
 
-While both soles are on the ground the chain is closed. Rooted at the stance sole (the one the
-step stands on), the torques are ``tau = tau_stance - J_o^T w_o`` (:func:`naoopt.dynamics.
-inverse_with_contact`), where ``w_o`` is the wrench the ground exerts on the other sole (at its
-origin, in the stance sole's frame, which shares the ground's axes with it). The stance sole then
-carries the rest of the whole body's ground wrench ``W`` (:func:`naoopt.dynamics.contact_wrench`):
-``f_s = f - f_o``, ``n_s = n - n_o - p_o x f_o``. Per double-support sample, ``w_o`` is the
-solution of a small convex QP (DAQP, a dense active-set solver, through ``casadi.conic``):
-minimise the weighted squared torques ``|tau|_W^2`` (plus 1e-9 |w_o|^2, which makes it strictly
-convex) subject to, at each sole, its contact wrench cone (Caron, Pham & Nakamura, RSS 2015, for
-a rectangle of half-sizes X, Y shrunk by the margin, about its centre): f_z >= 0, |f_x|, |f_y|
-<= mu f_z, the centre of pressure inside the rectangle (|n_x| <= Y f_z, |n_y| <= X f_z), and the
-torsional moment within its friction bounds (8 linear rows), and the joint torques within their
-limits (as the optimiser holds them).
-
-The load moves continuously from the old stance foot to the new one. In step 0 the right foot
-has just landed (at t = 0) and is the stance sole; the left one, the old stance foot, is the
-other sole and lifts off at t2. The other sole's share of the vertical load f_oz / f_z is held
-in a funnel that is 1 at touch-down and 0 at lift-off, ``[max(0, 1 - 4 s^2), min(1, 4 (1 - s)^2)]``
-with s the phase of double support, so that the torques meet the single-support torques at both
-ends (with zero slope) and are free in between. Where no such split exists, the QP is solved again with slack
-variables on the funnel (the sample is reported as off schedule), and if it has still no
-solution with slack on the cones too, heavily penalised (the sample is reported as infeasible:
-the whole body's ZMP is outside both soles, or friction is too low).
+Per double-support sample, the other sole's wrench is the solution of a small convex QP (DAQP):
+the weighted squared torques, both soles' contact wrench cones, the torque limits and a funnel for
+the load transfer. The formulation is on the documentation's Double support and slopes page.
 """
 
 from __future__ import annotations
@@ -42,8 +22,23 @@ FUNNEL_PENALTY = 1.0  # per N of load transfer off its schedule: relaxed long be
 
 
 def cone_rows(poly: SupportPolygon, foot: str, mu: float, margin: float) -> tuple[np.ndarray, np.ndarray]:
-    """(C, d): the contact wrench cone ``C (f, n) >= d`` of one sole, for its wrench (f, n) at the
-    sole frame's origin in the sole's axes (17 rows; d = 0)."""
+    """The contact wrench cone of one sole (Caron, Pham & Nakamura, RSS 2015), as linear rows.
+
+    For the rectangle of half-sizes X, Y shrunk by ``margin``, about its centre: f_z >= 0,
+    |f_x|, |f_y| <= mu f_z, the centre of pressure inside (|n_x| <= Y f_z, |n_y| <= X f_z), and the
+    torsional moment within its friction bounds (8 rows).
+
+    Args:
+        poly: The sole rectangle.
+        foot: ``"left"`` or ``"right"``.
+        mu: The friction coefficient.
+        margin: How far (m) the centre of pressure stays inside the rectangle; a sole shrunk to
+            nothing carries no load (its rows then force the wrench to 0).
+
+    Returns:
+        The rows (C, d): ``C (f, n) >= d`` for the sole's wrench (f, n) (N, N m) at the sole
+            frame's origin in the sole's axes; C shape (17, 6), d = 0.
+    """
     corners = np.array(poly.corners(foot))
     (x0, y0), (x1, y1) = corners.min(axis=0), corners.max(axis=0)
     cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
@@ -71,24 +66,49 @@ def _skew(v: np.ndarray) -> np.ndarray:
 
 
 def transfer(p_other: np.ndarray) -> np.ndarray:
-    """6 x 6: the stance sole's wrench is ``W - transfer(p_o) w_o`` (the other sole's wrench moved
-    from its origin p_o to the stance sole's)."""
+    """The map that moves the other sole's wrench to the stance sole's origin.
+
+    Args:
+        p_other: The other sole's origin in the stance sole's frame (m), shape (3,).
+
+    Returns:
+        T, shape (6, 6): the stance sole's wrench is ``W - T w_o`` (``f_s = f - f_o``,
+            ``n_s = n - n_o - p_o x f_o``), W the whole body's ground wrench.
+    """
     T = np.eye(6)
     T[3:, :3] = _skew(p_other)
     return T
 
 
 def share_bounds(s: float) -> tuple[float, float]:
-    """The funnel of the other (old stance) sole's share of the vertical load at phase s of double
-    support (0 at touch-down of the stance foot, 1 at lift-off of the other): ``[1 - 4 s^2, 1]``
-    in the first half, ``[0, 4 (1 - s)^2]`` in the second, so the share meets 1 and 0 with zero
-    slope and a sample next to a support change differs from single support by O(dt^2)."""
+    """The funnel of the other (old stance) sole's share of the vertical load.
+
+    ``[1 - 4 s^2, 1]`` in the first half of double support, ``[0, 4 (1 - s)^2]`` in the second, so
+    the share meets 1 and 0 with zero slope and a sample next to a support change differs from
+    single support by O(dt^2).
+
+    Args:
+        s: The phase of double support: 0 at touch-down of the stance foot, 1 at lift-off of the
+            other.
+
+    Returns:
+        (lower, upper) bounds of the share f_oz / f_z.
+    """
     return max(0.0, 1.0 - 4.0 * s * s), min(1.0, 4.0 * (1.0 - s) ** 2)
 
 
 @dataclass(frozen=True)
 class Split:
-    """The split of every double-support sample (arrays over the samples; zeros elsewhere)."""
+    """The split of every double-support sample (arrays over the samples; zeros elsewhere).
+
+    Attributes:
+        tau: (n, 12) torques with the split (N m; the stance torques in single support).
+        wrench_stance: (n, 6) the stance sole's ground wrench (N, N m) at its origin, its frame.
+        wrench_other: (n, 6) the other sole's, at its origin, in the stance sole's axes (the soles
+            share the ground's axes).
+        infeasible: (n,) bool: no wrench within both soles' cones exists there.
+        off_schedule: (n,) bool: the load transfer had to leave its funnel.
+    """
 
     tau: np.ndarray  # (n, 12) torques with the split (the stance torques where single support)
     wrench_stance: np.ndarray  # (n, 6) at the stance sole's origin, its frame
@@ -98,7 +118,18 @@ class Split:
 
 
 class Splitter:
-    """The per-sample QP of a model and problem, built once (DAQP through ``casadi.conic``)."""
+    """The per-sample QP of a model and problem, built once (DAQP through ``casadi.conic``).
+
+    Args:
+        robot: The model.
+        poly: The sole rectangle.
+        friction: The friction coefficient mu at the soles.
+        margin: The centre of pressure's margin inside each sole (m).
+        weights: The joint weights (12) of the squared torques (default 1).
+        margins: Per sole (``"l_sole"``, ``"r_sole"``), a margin overriding ``margin`` (m).
+        limits: The torque limits (12, N m) the split holds (default the model's; 1e6 where the
+            model has none).
+    """
 
     def __init__(
         self,
@@ -149,8 +180,25 @@ class Splitter:
     def solve(
         self, tau0: np.ndarray, J: np.ndarray, W: np.ndarray, p_other: np.ndarray, stance: str, s: float
     ) -> tuple[np.ndarray, bool, bool]:
-        """The other sole's wrench (6, stance frame at its origin), whether a cone needed slack
-        (infeasible) and whether the load transfer left its funnel."""
+        """Solve one sample's split.
+
+        Minimises ``|tau0 - J^T w|_W^2 + 1e-9 |w|^2`` over the other sole's wrench w, both soles'
+        cones, the torque limits and the funnel hard; where that has no solution, again with the
+        funnel relaxed, then with every row relaxed (heavily penalised). At touch-down (s = 0) the
+        old stance foot takes the whole wrench where its cone allows.
+
+        Args:
+            tau0: The single-support torques on the stance sole (N m), shape (12,).
+            J: The other sole's contact Jacobian in the stance sole's frame, shape (6, 12).
+            W: The whole body's ground wrench at the stance sole's origin (N, N m), shape (6,).
+            p_other: The other sole's origin in the stance sole's frame (m), shape (3,).
+            stance: The stance sole, ``"r_sole"`` or ``"l_sole"``.
+            s: The phase of double support (see :func:`share_bounds`).
+
+        Returns:
+            The other sole's wrench (6: N, N m, at its origin, in the stance sole's axes), whether
+                a cone needed slack (infeasible) and whether the load transfer left its funnel.
+        """
         other = SOLES[1 - SOLES.index(stance)]
         C_o, C_s = self.cones[other], self.cones[stance]
         T = transfer(p_other)
@@ -194,9 +242,21 @@ def split(
     margins: dict[str, float] | None = None,
     limits: object = None,
 ) -> Split:
-    """The double-support split of an analysed gait (``data`` of :class:`~naoopt.gait.Analysis`);
-    ``margins`` overrides the CoP margin of a sole (m; larger than the sole: it carries nothing);
-    ``limits`` are the torque limits the split torques are held within (default the model's)."""
+    """The double-support split of sampled gait motion.
+
+    Args:
+        robot: The model.
+        problem: The problem (its contact keys, ground, sole rectangle and gait are read).
+        data: The samples, as :func:`~naoopt.gait.analysis.sample_motion` returns them.
+        weights: The joint weights (12) of the squared torques (default 1).
+        margins: Per sole, a CoP margin overriding the problem's (m; larger than the sole: it
+            carries nothing).
+        limits: The torque limits (12, N m) the split torques are held within (default the model's).
+
+    Returns:
+        The split torques and both soles' wrenches at every sample (the stance sole's reading
+            where single support), and which samples needed slack.
+    """
     c = problem.contact  # type: ignore[attr-defined]
     g = problem.ground.gravity()  # type: ignore[attr-defined]
     n = len(data["t"])

@@ -1,13 +1,7 @@
 """The ground: flat, or a slope (the paper's future work (c): "stable walk on slopes").
 
-The gait is laid out in the *ground frame* S: x forward along the slope, y left, z normal to the
-ground, the ground the plane z = 0. The feet trajectories and the step lengths are measured
-along the plane, the soles lie flat on it, the hip height is measured along its normal. The
-torso stays upright in the world (the gravity-aligned frame W), so in S it is tilted by the
-slope. ``incline`` (rad) turns the ground about the world's y axis: positive walks uphill (the
-plane rises along +x); ``lateral_incline`` (rad) about the ground's x axis: positive rises to the
-left. S in W is ``R_WS = Ry(-incline) Rx(lateral_incline)``; gravity in S (and so in every sole
-frame) is ``R_WS^T (0, 0, -g)``.
+:class:`Ground`, the ``[ground]`` table: the ground frame in the world and gravity in it; how a
+gait is laid out on a slope is on the documentation's Double support and slopes page.
 """
 
 from __future__ import annotations
@@ -22,7 +16,21 @@ from ..errors import InputError
 
 @dataclass(frozen=True)
 class Ground:
-    """The ``[ground]`` table of a problem file: the slope (rad), 0 for flat ground."""
+    """The ``[ground]`` table of a problem file: the slope, 0 for flat ground.
+
+    The gait is laid out in the ground frame S (x forward along the slope, y left, z normal to the
+    ground); the torso stays upright in the world W. S in W is
+    ``R_WS = Ry(-incline) Rx(lateral_incline)``.
+
+    Attributes:
+        incline: Turn of the ground about the world's y axis (rad, |incline| < 0.5): positive
+            walks uphill (the plane rises along +x).
+        lateral_incline: Turn about the ground's x axis (rad, |lateral_incline| < 0.5): positive
+            rises to the left.
+
+    Raises:
+        InputError: A slope that is not a finite number with magnitude below 0.5 rad.
+    """
 
     incline: float = 0.0
     lateral_incline: float = 0.0
@@ -48,7 +56,14 @@ class Ground:
         return Ry @ Rx
 
     def gravity(self, g: float = 9.81) -> tuple[float, float, float] | float:
-        """Gravity in the ground (sole) frame: the magnitude ``g`` on flat ground, else the vector."""
+        """Gravity in the ground frame S (and so in every sole frame), as the dynamics take it.
+
+        Args:
+            g: Its magnitude (m/s^2).
+
+        Returns:
+            ``g`` on flat ground, else the vector ``R_WS^T (0, 0, -g)`` (m/s^2, 3 numbers).
+        """
         if self.flat:
             return g
         v = self.rotation.T @ np.array([0.0, 0.0, -g])

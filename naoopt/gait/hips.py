@@ -27,6 +27,11 @@ class PeriodicHips:
 
     Parameters ``p`` (9 n): for axis a (x, y, z), ``p[3 n a : 3 n a + n]`` the values (m),
     then the slopes (m/s), then the curvatures (m/s^2).
+
+    Attributes:
+        n: The number of samples (knots) over a cycle.
+        period: The cycle's period T (s).
+        advance: What a cycle adds to the hip midpoint (m), (x, y, z): (2 L, 0, 0) for a gait.
     """
 
     n: int
@@ -44,16 +49,37 @@ class PeriodicHips:
         return 9 * self.n
 
     def params(self, h: np.ndarray, hd: np.ndarray, hdd: np.ndarray) -> np.ndarray:
-        """The parameters of the values ``h``, slopes ``hd`` and curvatures ``hdd`` ((n, 3) each)."""
+        """The parameter vector of knot data.
+
+        Args:
+            h: The hip midpoint at the knots (m), shape (n, 3).
+            hd: Its velocity there (m/s), shape (n, 3).
+            hdd: Its acceleration there (m/s^2), shape (n, 3).
+
+        Returns:
+            ``p``, shape (9 n,), in the order of the class's description.
+        """
         return np.concatenate([np.concatenate([h[:, a], hd[:, a], hdd[:, a]]) for a in range(3)])
 
     def hips(self, t: ca.SX, p: ca.SX) -> ca.SX:
-        """The hip midpoint (3, m) at the cycle time ``t`` (0 <= t < T): the quintic Hermite piece
-        of the interval holding ``t`` (at a knot: the piece starting there), its end data selected
-        by piecewise constants (no branches to differentiate). With ``s = (t - t_i) / h``:
-        ``y0 H0 + h y0' H1 + h^2 y0'' H2 + y1 H3 + h y1' H4 + h^2 y1'' H5``, ``H0 = 1 - 10 s^3 + 15 s^4
-        - 6 s^5``, ``H1 = s - 6 s^3 + 8 s^4 - 3 s^5``, ``H2 = (s^2 - 3 s^3 + 3 s^4 - s^5) / 2``,
-        ``H3 = 1 - H0``, ``H4 = -4 s^3 + 7 s^4 - 3 s^5``, ``H5 = (s^3 - 2 s^4 + s^5) / 2``."""
+        """The hip midpoint at a cycle time (what :func:`~naoopt.gait.analyse` takes as ``hips``).
+
+        The quintic Hermite piece of the interval holding ``t`` (at a knot: the piece starting
+        there), its end data selected by piecewise constants (no branches to differentiate). With
+        ``h = T / n`` and ``s = (t - t_i) / h``, the piece is
+        ``y0 H0 + h y0' H1 + h^2 y0'' H2 + y1 H3 + h y1' H4 + h^2 y1'' H5``, with
+        ``H0 = 1 - 10 s^3 + 15 s^4 - 6 s^5``, ``H1 = s - 6 s^3 + 8 s^4 - 3 s^5``,
+        ``H2 = (s^2 - 3 s^3 + 3 s^4 - s^5) / 2``, ``H3 = 1 - H0``, ``H4 = -4 s^3 + 7 s^4 - 3 s^5``,
+        ``H5 = (s^3 - 2 s^4 + s^5) / 2``. The last interval ends on the first knot's data, its value
+        advanced by ``advance``.
+
+        Args:
+            t: The cycle time (s), symbolic, 0 <= t < T.
+            p: The parameters (SX), shape (9 n,).
+
+        Returns:
+            The hip midpoint (SX, m), shape (3,).
+        """
         n, h = self.n, self.period / self.n
         tval = ca.DM(self.knots[1:])
         s = (t - ca.pw_const(t, tval, ca.DM(self.knots))) / h
@@ -90,11 +116,22 @@ class PeriodicHips:
 
 @cache
 def com_function(robot: Robot, gait: GaitParameters) -> ca.Function:
-    """``t, local`` -> ``com``, ``com_d``, ``com_dd`` (3 each: the full model's CoM in the world
-    (m), its velocity and acceleration), ``J`` (d com_xy / d hips_xy, 2 x 2), ``reach`` (2): every
-    body counted (the arms and head with the torso, both legs), the feet where the gait has them
-    at the cycle time ``t``, the hips moving as ``local`` = (position, velocity, acceleration,
-    the time ``t`` again) says about ``t``."""
+    """The full model's CoM in the world for a hip motion given locally.
+
+    Every body counted (the arms and head with the torso, both legs), the feet where the gait has
+    them at the cycle time ``t``, the hips moving as ``l`` says about ``t``.
+
+    Args:
+        robot: The model.
+        gait: The gait (its feet).
+
+    Returns:
+        ``casadi.Function`` ``com_world``, cached. Inputs ``t`` (s) and ``l``, shape (10,): the
+            hips' position (m), velocity (m/s), acceleration (m/s^2) and the time ``t`` again (see
+            :func:`~naoopt.gait.local_quadratic`). Outputs ``com``, ``com_d``, ``com_dd`` (3 each: the
+            CoM in the world, m, its velocity and acceleration), ``J`` (d com_xy / d hips_xy, 2 x 2)
+            and ``reach`` (2, m: the legs' IK margins).
+    """
     f = motion_function(robot, gait, hips=local_quadratic, n_params=10)
     t, loc = ca.SX.sym("t"), ca.SX.sym("l", 10)
     out = dict(zip(f.name_out(), f(t, loc)))
@@ -123,16 +160,29 @@ def place_hips(
     tol: float = 1e-10,
     max_iter: int = 30,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The hip midpoint's position, velocity and acceleration ((n, 3) each, world) at the cycle
-    times ``t`` (n) that give the full model's CoM the planned horizontal position, velocity and
-    acceleration ``com`` ((n, 2) each), the hips at the constant height ``hip_z`` (m).
+    """The hip placement that gives the full model's CoM a planned horizontal motion.
 
     The position by Newton's method on the 2 x 2 CoM Jacobian J (every sample at once, to
     ``tol``, m); then, the CoM's velocity being ``J h' + d com / dt`` and its acceleration
     ``J h'' + (what h' and the feet give)``, both linear in the unknown, one solve each.
 
+    Args:
+        robot: The model.
+        gait: The gait (its feet).
+        t: The cycle times (s), shape (n,).
+        com: The planned CoM's horizontal position (m), velocity (m/s) and acceleration (m/s^2)
+            at ``t``, shape (n, 2) each, in the world.
+        hip_z: The hips' constant height above the ground (m).
+        tol: Newton's tolerance on the CoM position (m).
+        max_iter: Newton's largest number of steps.
+
+    Returns:
+        The hip midpoint's position (m), velocity (m/s) and acceleration (m/s^2), shape (n, 3)
+            each, in the world.
+
     Raises:
-        UnreachableError: A leg cannot reach its sole from the hips found, or Newton stalls.
+        UnreachableError: A leg cannot reach its sole from the hips found, or Newton does not
+            converge within ``max_iter`` steps.
     """
     t = np.asarray(t, dtype=float)
     n = len(t)

@@ -15,6 +15,7 @@ from ..models import Robot
 from .ground import Ground
 from .trajectories import GaitParameters, world_trajectories
 
+#: The stance sole of step 0 and of step 1 (an output ``stance`` of 0 or 1 indexes it).
 SUPPORTS = ("r_sole", "l_sole")  # stance of step 0 and step 1
 
 
@@ -31,25 +32,47 @@ def motion_function(
     swing: Callable[[ca.SX, ca.SX], ca.SX] | None = None,
     ground: Ground | None = None,
 ) -> ca.Function:
-    """``t`` (and ``p``) -> joint motion, dynamics and positions along the gait (all exact, by AD).
+    """The symbolic map from a gait to joint motion, dynamics and positions (all exact, by AD).
+
+    The torso and the soles in the world (:func:`~naoopt.gait.world_trajectories`) give the soles'
+    poses in the torso frame; the stance leg is solved by the closed-form IK
+    (:func:`naoopt.kinematics.inverse`), the swing leg with the stance leg's hip yaw-pitch
+    (:func:`naoopt.kinematics.inverse_coupled`). The velocities and accelerations are CasADi's
+    derivatives in ``t`` through the splines and the IK; the torques are single support on the
+    stance sole, as the paper computes every sample.
+
+    Built once per process for the same arguments (frozen dataclasses and callables; with an
+    unhashable argument, every time).
 
     Args:
         robot: The model.
         gait: The gait (its foot trajectories, and its torso unless ``hips``).
         step: Build one step only (0: right stance, 1: left stance) instead of the whole cycle.
-        hips: ``(t, p)`` -> the hip midpoint in the world, replacing the torso splines; ``p``
-            (``n_params``) becomes the function's second input (the optimiser's variables).
-        swing: ``(t, p)`` -> (x, z) of the swing sole relative to the stance sole, replacing the
-            gait's swing splines (the optimiser's free feet; the same ``p``).
+        hips: ``(t, p)`` -> the hip midpoint in the world (m, 3), replacing the torso splines;
+            ``p`` (``n_params``) becomes the function's second input (the optimiser's variables).
+        n_params: The length of ``p`` (0 without ``hips`` and ``swing``).
+        swing: ``(t, p)`` -> (x, z) of the swing sole relative to the stance sole (m), replacing
+            the gait's swing splines (the optimiser's free feet; the same ``p``).
         ground: A slope (:class:`~naoopt.gait.ground.Ground`): positions are in the ground frame,
-            the torso upright in the world, gravity rotated into the soles' frames.
+            the torso upright in the world, gravity rotated into the soles' frames. Default flat.
 
-    Outputs besides the joint motion: ``tau`` (the stance sole's single-support torques),
-    ``zmp``, ``fz``, ``wrench`` (6: the ground's force and moment at the stance sole's origin,
-    stance sole frame), ``other_sole`` (3: the other sole's origin in the stance sole's frame).
+    Returns:
+        ``casadi.Function`` ``gait_motion``. Inputs ``t``, the cycle time (s), and with ``hips``
+            or ``swing`` ``p`` (``n_params``). Outputs, in the world (or ground) frame, m and s:
+            ``q``, ``qd``, ``qdd`` (12 each: rad, rad/s, rad/s^2, ``JOINT_NAMES`` order); ``reach``
+            (2: the left and right legs' IK margins, m); ``residual`` (rad: the coupled swing leg's
+            IK residual); ``torso`` (3: the torso frame's origin); ``hips`` (3: the hip midpoint);
+            ``l_sole``, ``r_sole`` (3 each); ``stance`` (0 or 1, indexing :data:`SUPPORTS`);
+            ``double`` (1 in double support); ``tau`` (12, N m: single support on the stance sole);
+            ``zmp`` (2, m, stance sole frame); ``fz`` (N); ``wrench`` (6: the ground's force, N, and
+            moment, N m, at the stance sole's origin, stance sole frame); ``other_sole`` (3: the other
+            sole's origin in the stance sole's frame); ``acc_m2``, ``acc_m3`` (3 each, m/s^2: the
+            accelerations of the paper's masses m2, the right thigh, and m3, the torso, for its
+            Figs. 8-9, computed with the torso frame's axes as the world's); ``swing_z`` (m: the
+            swing sole's height).
 
-    Built once per process for the same arguments (frozen dataclasses and callables; with an
-    unhashable argument, every time).
+    Raises:
+        ModelError: The model has no masses, or a leg is not of NAO's form.
     """
     return _once(_cached_motion_function, robot, gait, step, hips, n_params, swing, ground or Ground())
 
@@ -68,9 +91,18 @@ MAP_THREADS = min(2, os.cpu_count() or 1)
 
 
 def mapped(f: ca.Function, n: int) -> ca.Function:
-    """``f`` mapped over ``n`` samples, on :data:`MAP_THREADS` threads where there are many (64 or
-    more; for CasADi's virtual machine: the compiled kernel runs faster serially,
-    :mod:`naoopt.optimise.problem.functions`)."""
+    """A function mapped over samples, on :data:`MAP_THREADS` threads where there are many.
+
+    For CasADi's virtual machine; the optimiser's compiled kernel runs faster serially
+    (:mod:`naoopt.optimise.problem.functions`).
+
+    Args:
+        f: The per-sample function.
+        n: The number of samples; threads from 64 on.
+
+    Returns:
+        ``f`` mapped over ``n`` samples (its inputs and outputs gain a column per sample).
+    """
     return f.map(n, "thread", MAP_THREADS) if MAP_THREADS > 1 and n >= 64 else f.map(n)
 
 

@@ -1,28 +1,7 @@
 """ZMP preview control on the cart-table model (Kajita et al. 2003), pure numpy/scipy.
 
-The cart-table model is a point mass at the constant height ``z_c`` (m) whose ZMP is
-
-    p = x - z_c / g x''                                    (Kajita 2003, the cart-table ZMP)
-
-per horizontal axis. With the jerk ``u = x'''`` held over each sampling interval ``dt`` the
-state ``X = (x, x', x'')`` evolves exactly as
-
-    X(k+1) = A X(k) + B u(k),  p(k) = C X(k),
-    A = [[1, dt, dt^2/2], [0, 1, dt], [0, 0, 1]],  B = (dt^3/6, dt^2/2, dt),  C = (1, 0, -z_c/g).
-
-Kajita's preview controller is the LQ servo with integral action of Katayama et al. (1985):
-it minimises ``sum Q e(i)^2 + R du(i)^2`` (``e = p - p_ref``, ``du`` the increment of the input)
-over the augmented system ``(e, dX)``, ``A~ = [[1, C A], [0, A]]``, ``B~ = (C B, B)``, whose
-discrete algebraic Riccati equation is solved by :func:`scipy.linalg.solve_discrete_are`. The
-resulting control law, with the reference previewed over ``N = horizon / dt`` samples, is
-
-    u(k) = -G_i sum_{i<=k} e(i) - G_x X(k) - sum_{j=1..N} G_d(j) p_ref(k + j),
-
-    G_i = (R + B~' P B~)^-1 B~' P I~,  G_x = (R + B~' P B~)^-1 B~' P [C A; A],
-    G_d(1) = -G_i,  G_d(j) = (R + B~' P B~)^-1 B~' X(j-1),  X(1) = -A_c' P I~,  X(j) = A_c' X(j-1),
-
-with ``I~ = (1, 0, 0, 0)`` and ``A_c = A~ - B~ (R + B~' P B~)^-1 B~' P A~`` the closed loop. The
-axes are independent and share the gains: every array below carries them as its last dimension.
+The sampled cart-table model, Kajita's LQ preview controller (Katayama et al. 1985's servo with
+integral action) and its runs; the equations are on the documentation's Preview control page.
 """
 
 from __future__ import annotations
@@ -46,7 +25,21 @@ def _positive(name: str, value: object, strict: bool = True) -> float:
 
 
 def cart_table(dt: float, z_c: float, g: float = G) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(A, B, C) of the cart-table model sampled at ``dt`` (s) with the jerk held (see the module)."""
+    """The cart-table model sampled with the jerk held over each interval (exact discretisation).
+
+    A point mass at the constant height ``z_c`` whose ZMP is ``p = x - z_c / g x''`` (Kajita
+    2003), per horizontal axis: with the state ``X = (x, x', x'')`` and the jerk ``u``,
+    ``X(k+1) = A X(k) + B u(k)``, ``p(k) = C X(k)``.
+
+    Args:
+        dt: Sampling time (s).
+        z_c: The cart's (CoM) height (m).
+        g: Gravity (m/s^2).
+
+    Returns:
+        The matrices (A, B, C): ``A = [[1, dt, dt^2/2], [0, 1, dt], [0, 0, 1]]``,
+            ``B = (dt^3/6, dt^2/2, dt)``, ``C = (1, 0, -z_c/g)``.
+    """
     A = np.array([[1.0, dt, dt**2 / 2], [0.0, 1.0, dt], [0.0, 0.0, 1.0]])
     B = np.array([dt**3 / 6, dt**2 / 2, dt])
     C = np.array([1.0, 0.0, -z_c / g])
@@ -55,9 +48,16 @@ def cart_table(dt: float, z_c: float, g: float = G) -> tuple[np.ndarray, np.ndar
 
 @dataclass(frozen=True)
 class PreviewRun:
-    """A simulated run: ``x`` (K+1, 3, d): the states (position m, velocity m/s, acceleration m/s^2)
-    at the samples 0..K; ``u`` (K, d): the jerk (m/s^3) held over each interval; ``zmp`` (K, d): the
-    cart-table ZMP ``C x`` (m) at the samples 0..K-1; ``ref`` (K, d): the reference there."""
+    """A simulated run of the controlled cart-table, over K samples and d axes.
+
+    Attributes:
+        dt: Sampling time (s).
+        x: (K+1, 3, d): the states (position m, velocity m/s, acceleration m/s^2) at the samples
+            0..K.
+        u: (K, d): the jerk (m/s^3) held over each interval.
+        zmp: (K, d): the cart-table ZMP ``C x`` (m) at the samples 0..K-1.
+        ref: (K, d): the ZMP reference there (m).
+    """
 
     dt: float
     x: np.ndarray = field(repr=False)
@@ -68,7 +68,13 @@ class PreviewRun:
 
 @dataclass(frozen=True)
 class PreviewController:
-    """Kajita's LQ preview controller of the cart-table model (see the module docstring).
+    """Kajita's LQ preview controller of the cart-table model.
+
+    The LQ servo with integral action of Katayama et al. (1985) on the augmented system (e, dX),
+    minimising ``sum Q e(i)^2 + R du(i)^2`` (``e = p - p_ref``, ``du`` the input's increment), with
+    the reference previewed ``N`` samples ahead:
+    ``u(k) = -G_i sum_{i<=k} e(i) - G_x X(k) - sum_{j=1..N} G_d(j) p_ref(k + j)``. The axes are
+    independent and share the gains.
 
     Attributes:
         dt: Sampling time (s).
@@ -77,6 +83,9 @@ class PreviewController:
         Q: Weight of the squared ZMP error (1/m^2 relative to R).
         R: Weight of the squared jerk increment.
         g: Gravity (m/s^2).
+
+    Raises:
+        InputError: A value that is not a finite number > 0, or a horizon shorter than ``dt``.
     """
 
     dt: float = 0.01
@@ -104,7 +113,8 @@ class PreviewController:
 
     @cached_property
     def gains(self) -> tuple[float, np.ndarray, np.ndarray]:
-        """(G_i, G_x (3), G_d (N)) from the Riccati equation of the augmented system."""
+        """(G_i, G_x (3), G_d (N)) from the discrete algebraic Riccati equation of the augmented
+        system (:func:`scipy.linalg.solve_discrete_are`)."""
         A, B, C = self.system
         At = np.zeros((4, 4))
         At[0, 0], At[0, 1:], At[1:, 1:] = 1.0, C @ A, A
@@ -124,8 +134,18 @@ class PreviewController:
         return float(K[0]), K[1:], Gd
 
     def feedforward(self, ref: np.ndarray, steps: int) -> np.ndarray:
-        """``sum_j G_d(j) p_ref(k + j)`` for k = 0..steps-1 ((steps, d)); ``ref`` must hold at
-        least ``steps + N`` samples."""
+        """The preview term of the control law, ``sum_j G_d(j) p_ref(k + j)``, for k = 0..steps-1.
+
+        Args:
+            ref: The ZMP reference (m), shape (at least steps + N, d).
+            steps: The number of samples k.
+
+        Returns:
+            The preview terms (m/s^3), shape (steps, d).
+
+        Raises:
+            InputError: ``ref`` holds fewer than ``steps + N`` samples.
+        """
         Gd = self.gains[2]
         N = self.n_preview
         if len(ref) < steps + N:
@@ -143,12 +163,16 @@ class PreviewController:
         """Simulate the controlled cart-table along ``ref`` ((K + N, d) or (K + N,), m).
 
         Args:
-            ref: The ZMP reference at the samples, previewed N samples beyond the last step.
+            ref: The ZMP reference at the samples (m), previewed N samples beyond the last step.
             steps: K (default: all that the reference allows).
             x0: Initial state (3, d) (default: at rest at the first reference point).
-            integral0: The integral of the ZMP error before sample 0 (d) (default 0).
+            integral0: The integral of the ZMP error before sample 0 (d, m) (default 0).
 
-        Returns the run and the integral of the error after it (to continue a run).
+        Returns:
+            The run, and the integral of the ZMP error after it (d, m: to continue a run).
+
+        Raises:
+            InputError: ``ref`` is shorter than ``steps + N`` samples.
         """
         ref = np.asarray(ref, dtype=float)
         one = ref.ndim == 1
@@ -183,8 +207,14 @@ class PreviewController:
         Args:
             ref_cycle: (n, d) reference over one cycle (m).
             advance: (d,) what a cycle adds to the reference (m).
+            tol: The change (m) below which the run is periodic.
+            max_cycles: At most this many cycles are run.
 
-        Returns the run of that cycle (``x`` (n + 1, 3, d)) and the number of cycles run before it.
+        Returns:
+            The run of that cycle (``x`` (n + 1, 3, d)), and the number of cycles run before it.
+
+        Raises:
+            InputError: The run is not periodic within ``max_cycles`` cycles.
         """
         ref_cycle = np.asarray(ref_cycle, dtype=float)
         advance = np.asarray(advance, dtype=float)
@@ -205,9 +235,16 @@ class PreviewController:
 
 
 def cubic_between(run: PreviewRun, t: np.ndarray, order: int = 0) -> np.ndarray:
-    """The cart's position (order 0), velocity (1) or acceleration (2) at the times ``t`` (s, from
-    the run's first sample, within its samples), exact: the jerk is constant between samples.
-    Returns (len(t), d)."""
+    """The cart's motion between the samples of a run, exact (the jerk is constant between samples).
+
+    Args:
+        run: The run.
+        t: The times (s), from the run's first sample, within its samples.
+        order: 0 for the position (m), 1 the velocity (m/s), 2 the acceleration (m/s^2).
+
+    Returns:
+        The cart's position, velocity or acceleration, shape (len(t), d).
+    """
     t = np.asarray(t, dtype=float)
     K = len(run.u)
     k = np.clip(np.floor(t / run.dt + 1e-9).astype(int), 0, K - 1)

@@ -1,20 +1,6 @@
 """The walking-engine baseline: Kajita's ZMP preview control on the problem's footsteps, put
-through the full model, with the two-stage multibody correction.
-
-1. The ZMP reference (world, x and y): in single support the stance sole's centre (the support
-   polygon's, or ``[preview] zmp_offset``; left foot, mirrored for the right), in double support
-   (the first ``t2`` of a step) moving linearly from the previous stance sole's point to the new
-   one's. It repeats every cycle advanced by 2 L.
-2. The cart-table plan (:class:`~naoopt.gait.preview.PreviewController`) at ``z_c``, run cycle
-   after cycle until periodic, one cycle taken.
-3. The hips: at every sample of the problem, the hip midpoint that gives the full model's CoM the
-   planned horizontal position, velocity and acceleration (:func:`~naoopt.gait.hips.place_hips`),
-   at the constant ``hip_height``; the torso is the periodic C2 quintic Hermite through them
-   (:class:`~naoopt.gait.hips.PeriodicHips`), the feet the problem's, the joints by the IK.
-4. The two-stage correction (Kajita et al. 2003, the multibody ZMP correction; jrl-walkgen's
-   ``ZMPPreviewControlWithMultiBodyZMP``): the full model's ZMP error ``p_ref - p_full`` is the
-   reference of a second preview pass from rest, whose cart motion is added to the planned CoM;
-   the hips are placed again. Repeated up to ``iterations`` times while the worst error falls.
+through the full model, with the two-stage multibody correction (:func:`preview_gaits`). The four
+steps (ZMP reference, cart-table plan, hip placement, correction) are on the Preview control page.
 """
 
 from __future__ import annotations
@@ -34,7 +20,14 @@ from .trajectories import GaitParameters
 
 
 def zmp_offset(problem: Problem) -> tuple[float, float]:
-    """The reference point (x, y, m) in the left sole's frame: the file's, or the polygon's centre."""
+    """The ZMP reference's point in the left sole's frame (mirrored for the right).
+
+    Args:
+        problem: The problem.
+
+    Returns:
+        The point (x, y) (m): ``[preview] zmp_offset``, or the centre of the support polygon.
+    """
     if problem.preview.zmp_offset is not None:
         return problem.preview.zmp_offset
     poly = problem.support_polygon
@@ -42,9 +35,21 @@ def zmp_offset(problem: Problem) -> tuple[float, float]:
 
 
 def zmp_reference(gait: GaitParameters, offset: tuple[float, float], t: np.ndarray) -> np.ndarray:
-    """The planned ZMP (len(t), 2, m, world) at the times ``t`` (s; any, the cycles repeat
-    advanced by 2 L): step k stands on the right sole at (k L, -w) for even k, the left at
-    (k L, +w) for odd k; the point moves linearly from step k-1's to step k's over [0, t2)."""
+    """The planned ZMP of the preview baseline (step 1 of its construction).
+
+    In single support the stance sole's point (``offset``; mirrored for the right foot); in double
+    support (the first t2 of a step) moving linearly from the previous stance sole's point to the
+    new one's. Step k stands on the right sole at (k L, -w) for even k, on the left at (k L, +w)
+    for odd k, w half the foot separation.
+
+    Args:
+        gait: The gait (step length and time, t2, foot separation).
+        offset: The reference point (x, y) (m) in the left sole's frame.
+        t: Times (s), any (the cycles repeat advanced by 2 L), shape (n,).
+
+    Returns:
+        The planned ZMP (m), shape (n, 2), world x and y.
+    """
     t = np.asarray(t, dtype=float)
     L, T, w = gait.step_length, gait.step_time, gait.foot_separation / 2
     k = np.floor(t / T + 1e-12).astype(int)
@@ -59,7 +64,14 @@ def zmp_reference(gait: GaitParameters, offset: tuple[float, float], t: np.ndarr
 
 
 def hip_height(problem: Problem) -> float:
-    """``[preview] hip_height``, or the mean of the gait's z_t over a step (exact, per piece)."""
+    """The preview gait's constant hip height above the ground.
+
+    Args:
+        problem: The problem.
+
+    Returns:
+        ``[preview] hip_height`` (m), or the mean of the gait's z_t over a step (exact, per piece).
+    """
     if problem.preview.hip_height is not None:
         return float(problem.preview.hip_height)
     total = 0.0
@@ -70,9 +82,19 @@ def hip_height(problem: Problem) -> float:
 
 
 def com_height(problem: Problem, robot: Robot, z_hips: float, samples: int | None = None) -> float:
-    """``[preview] z_c``, or the model's mean CoM height over the cycle (at ``samples``, default
-    the problem's) in the problem's posture: the gait's own horizontal torso (x_t, y_t), the
-    hips at ``z_hips``, the problem's feet."""
+    """The cart-table's CoM height.
+
+    Args:
+        problem: The problem.
+        robot: The model.
+        z_hips: The hips' height above the ground (m).
+        samples: The samples over the cycle (default the problem's).
+
+    Returns:
+        ``[preview] z_c`` (m), or the model's mean CoM height over the cycle in the problem's
+            posture: the gait's own horizontal torso (x_t, y_t), the hips at ``z_hips``, the problem's
+            feet.
+    """
     if problem.preview.z_c is not None:
         return float(problem.preview.z_c)
     d = sample_motion(problem, robot, problem.gait, samples)  # analyse's motion, without its split
@@ -90,7 +112,8 @@ class PreviewGait:
     Attributes:
         name: ``preview`` (the cart-table plan) or ``preview_multibody`` (after the correction).
         analysis: The gait sampled through the model (the problem's samples).
-        spline, params: The torso (``analysis(problem, hips=(spline.hips, params))``).
+        spline: The torso's spline (``analyse(problem, hips=(spline.hips, params))``).
+        params: Its parameters, shape (9 n,).
         zmp_ref: The planned ZMP at the samples (n, 2, m, world).
         com_plan: The planned CoM at the samples (n, 2, m, world; the full model's, by placement).
         passes: The worst full-model ZMP error (m) of the plan, then after each correction kept.
@@ -115,8 +138,11 @@ class PreviewGait:
         return stance[:, :2] + d["zmp"]
 
     def zmp_error(self) -> dict[str, float]:
-        """The full model's ZMP against the planned reference: max and RMS of the distance, and
-        the worst of each axis (m)."""
+        """The full model's ZMP against the planned reference.
+
+        Returns:
+            ``max`` and ``rms`` of the distance, ``max_x`` and ``max_y`` of each axis (m).
+        """
         e = self.zmp_world - self.zmp_ref
         dist = np.linalg.norm(e, axis=1)
         return {
@@ -128,7 +154,15 @@ class PreviewGait:
 
 
 def controller(options: PreviewOptions, z_c: float) -> PreviewController:
-    """The preview controller of the options at the CoM height ``z_c`` (m)."""
+    """The preview controller of the options.
+
+    Args:
+        options: The ``[preview]`` options (``dt``, ``horizon``, ``Q``, ``R``).
+        z_c: The cart-table's CoM height (m).
+
+    Returns:
+        The controller, with standard gravity.
+    """
     return PreviewController(float(options.dt), z_c, float(options.horizon), float(options.Q), float(options.R))
 
 
@@ -139,8 +173,36 @@ def _plan_at(run: PreviewRun, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np
 def preview_gaits(
     problem: Problem, robot: Robot | None = None, samples: int | None = None, check: bool = True
 ) -> tuple[PreviewGait, PreviewGait | None]:
-    """The preview gait of the problem and, with ``[preview] multibody`` (default), the gait
-    after the two-stage correction (else ``None``). ``samples`` overrides the problem's."""
+    """The preview-control baseline gaits of a problem.
+
+    1. The ZMP reference (:func:`zmp_reference`), repeated every cycle advanced by 2 L.
+    2. The cart-table plan (:class:`~naoopt.gait.PreviewController`) at ``z_c``, run cycle after
+       cycle until periodic, one cycle taken.
+    3. At every sample, the hips that give the full model's CoM the plan's horizontal position,
+       velocity and acceleration (:func:`~naoopt.gait.place_hips`) at the constant hip height;
+       the torso is the periodic quintic Hermite through them
+       (:class:`~naoopt.gait.PeriodicHips`), the feet the problem's, the joints by the IK.
+    4. With ``[preview] multibody``, Kajita's two-stage correction (jrl-walkgen's
+       ``ZMPPreviewControlWithMultiBodyZMP``): the full model's ZMP error is the reference of a
+       second periodic preview run, whose cart motion is added to the planned CoM; the hips are
+       placed again. Repeated up to ``iterations`` times while the worst error falls.
+
+    Args:
+        problem: The problem (its gait, sole and ``[preview]`` options).
+        robot: Override the problem's model.
+        samples: Override the problem's sample count.
+        check: Raise where the model cannot follow a gait (see :func:`~naoopt.gait.analyse`).
+
+    Returns:
+        The ``preview`` gait and the ``preview_multibody`` gait after the correction (``None``
+            with ``[preview] multibody = false``); a correction pass that does not lower the worst
+            error is dropped.
+
+    Raises:
+        UnreachableError: A sole is out of reach from the placed hips, the placement does not
+            converge, or (with ``check``) the model cannot follow a gait.
+        InputError: The cart-table run is not periodic.
+    """
     robot = robot or models.load(problem.model)
     opts, gait = problem.preview, problem.gait
     n = samples or problem.samples

@@ -1,29 +1,6 @@
-"""Problem files (TOML): the model, the gait, the sample count and the support polygon.
-
-Every key is checked before any computation; a malformed file raises :class:`ProblemFileError`
-naming the key and what was expected. Example (``problems/paper_walk.toml``)::
-
-    model = "paper"            # "paper", "nao_v5" or a URDF path (relative to the file)
-    samples = 200              # samples over one gait cycle (two steps)
-    knee_margin = 0.05         # rad: the knees must stay bent at least this much
-
-    [gait]
-    source = "published"       # or "constraints" (then any gait parameter below may change)
-    step_length = 0.05
-
-    [support_polygon]          # NAO's sole around the ankle, left foot (mirrored for the right)
-    x = [-0.047, 0.110]
-    y = [-0.038, 0.050]
-
-    [preview]                  # the ZMP preview control baseline (all optional; see PreviewOptions)
-    horizon = 1.6
-
-    [simulate]                 # optional: 'naoopt simulate' defaults (see naoopt.simulate.settings)
-    friction = 1.0
-
-The ``[optimise]`` table is read by :class:`naoopt.optimise.Settings`; ``[preview]`` here, into
-:class:`PreviewOptions` (checked against the gait: a horizon of at least a step, a sampling time
-dividing the cycle); ``[simulate]`` by :mod:`naoopt.simulate`.
+"""Problem files (TOML): the model, the gait, the sample count, the support polygon, the ground and
+the preview options, every key checked before any computation (:class:`ProblemFileError` names the
+bad key). Every key is in the documentation's problem-file reference.
 """
 
 from __future__ import annotations
@@ -44,7 +21,16 @@ CONTACT_KEYS = ("double_support", "friction", "cop_margin")
 
 
 class ProblemFileError(InputError):
-    """A problem file is missing, unreadable or malformed; ``argument`` is the key."""
+    """A problem file is missing, unreadable or malformed; ``argument`` is the key.
+
+    The message is ``<path>: <key>: expected <expected>, got <got>``.
+
+    Args:
+        path: The problem file (kept as ``self.path``, a str).
+        key: The offending key, dotted (``"gait.t2"``), or ``"path"`` for the file itself.
+        expected: What was expected, in words.
+        got: What was found, or ``None``.
+    """
 
     def __init__(self, path: object, key: str, expected: str, got: object = None) -> None:
         self.path = str(path)
@@ -61,8 +47,8 @@ class PreviewOptions:
         dt: Sampling time of the controller (s); the cycle must be a whole number of samples.
             Default 0.01 s (NAO's device loop).
         horizon: Preview time (s), at least a step. Default 1.6 s (Kajita et al. 2003).
-        Q, R: Weights of the squared ZMP error and of the squared jerk increment (> 0).
-            Defaults 1 and 1e-6 (Kajita et al. 2003).
+        Q: Weight of the squared ZMP error (> 0). Default 1 (Kajita et al. 2003).
+        R: Weight of the squared jerk increment (> 0). Default 1e-6 (Kajita et al. 2003).
         z_c: The cart-table's CoM height (m). Default: the model's mean CoM height over the
             cycle in the problem's posture (the gait's horizontal torso, the hips at ``hip_height``).
         zmp_offset: The ZMP reference's point (x, y, m) in the left sole's frame in single
@@ -73,6 +59,11 @@ class PreviewOptions:
             ``preview_multibody`` gait).
         iterations: At most this many passes of the correction; it stops earlier where the
             full model's worst ZMP error stops falling.
+
+    Raises:
+        InputError: A value of the wrong type or range (``dt``, ``horizon``, ``Q``, ``R``, ``z_c``,
+            ``hip_height`` not finite and > 0; ``zmp_offset`` not two finite numbers;
+            ``multibody`` not a bool; ``iterations`` not an integer >= 1), named ``preview.<key>``.
     """
 
     dt: float = 0.01
@@ -104,7 +95,17 @@ class PreviewOptions:
             raise InputError("preview.iterations", "an integer >= 1", repr(self.iterations))
 
     def check(self, gait: GaitParameters, polygon: SupportPolygon) -> None:
-        """Raise :class:`InputError` naming the key where the options do not fit the gait."""
+        """Check the options against the problem's gait and sole.
+
+        Args:
+            gait: The problem's gait.
+            polygon: The problem's sole rectangle.
+
+        Raises:
+            InputError: The horizon is shorter than a step, ``dt`` does not divide the cycle into
+                at least 2 whole samples, or ``zmp_offset`` lies off the sole; named
+                ``preview.<key>``.
+        """
         if self.horizon < gait.step_time:
             raise InputError("preview.horizon", f"at least a step ({gait.step_time} s)", repr(self.horizon))
         n = gait.cycle_time / self.dt
@@ -120,7 +121,24 @@ class PreviewOptions:
 
 @dataclass(frozen=True)
 class Problem:
-    """A parsed problem file."""
+    """A parsed and checked problem file.
+
+    Attributes:
+        name: The problem's name: the file's stem.
+        path: The problem file.
+        model: ``"paper"``, ``"nao_v5"``, or the absolute path of a URDF file (for
+            :func:`naoopt.models.load`).
+        samples: Samples over one gait cycle (two steps), >= 8.
+        knee_margin: The knees must stay bent at least this much (rad).
+        gait: The gait (``[gait]``, less the contact keys).
+        support_polygon: The sole rectangle (``[support_polygon]``).
+        optimise: The ``[optimise]`` table as read, checked by :class:`naoopt.optimise.Settings`.
+        contact: How double support is computed (the ``double_support``, ``friction`` and
+            ``cop_margin`` keys of ``[gait]``).
+        ground: The slope (``[ground]``).
+        preview: The preview-control options (``[preview]``), checked against the gait.
+        simulate: The ``[simulate]`` table as read, checked by :mod:`naoopt.simulate`.
+    """
 
     name: str
     path: Path
@@ -138,7 +156,7 @@ class Problem:
 
 @dataclass(frozen=True)
 class Contact:
-    """How double support is computed (keys of ``[gait]``).
+    """How double support is computed (keys of ``[gait]``), checked.
 
     Attributes:
         double_support: ``"split"`` (default: the ground wrench shared between the soles by a QP,
@@ -181,7 +199,19 @@ def _pair(path: Path, key: str, value: object, increasing: bool = False) -> tupl
 
 
 def load_problem(path: object) -> Problem:
-    """Read and check a problem file."""
+    """Read and check a problem file.
+
+    Args:
+        path: The TOML file (str or path-like); a relative URDF ``model`` is resolved against its
+            folder.
+
+    Returns:
+        The problem.
+
+    Raises:
+        ProblemFileError: The file is missing or is not valid TOML, or a key is unknown, missing
+            or malformed (as :func:`problem_from_data`).
+    """
     p = Path(str(path))
     if not p.is_file():
         raise ProblemFileError(p, "path", "an existing TOML problem file", str(p))
@@ -193,12 +223,27 @@ def load_problem(path: object) -> Problem:
 
 
 def problem_from_data(data: dict[str, object], path: object) -> Problem:
-    """Check the data of a problem file (as :func:`tomllib.loads` returns it) and make the problem.
+    """Check the data of a problem file and make the problem.
 
-    ``path`` is the file the data stands for: it gives the problem's name (its stem), the folder a
-    relative URDF path is resolved against, and the name errors are reported under; it need not
-    exist (a sweep's point is checked before its file is written). The checks and messages are
-    those of :func:`load_problem`."""
+    The checks and messages are those of :func:`load_problem`.
+
+    Args:
+        data: The file's tables, as :func:`tomllib.loads` returns them.
+        path: The file the data stands for: it gives the problem's name (its stem), the folder a
+            relative URDF path is resolved against, and the name errors are reported under; it need
+            not exist (a sweep's point is checked before its file is written).
+
+    Returns:
+        The problem.
+
+    Raises:
+        ProblemFileError: ``data`` is not a table, a key is unknown (a sweep file's ``base`` is
+            named as such), ``model`` is missing or names no built-in model and no existing URDF,
+            fewer than 8 ``samples``, or a value of ``[gait]``, ``[ground]``,
+            ``[support_polygon]`` (a rectangle around the ankle), ``[preview]``, ``[optimise]`` or
+            ``[simulate]`` is malformed (the last two must be tables; their keys are checked by
+            the optimiser and the simulation).
+    """
     p = Path(str(path))
     if not isinstance(data, dict):
         raise ProblemFileError(p, "path", "a table of problem keys", type(data).__name__)

@@ -17,14 +17,28 @@ from ..errors import InputError
 
 @dataclass(frozen=True)
 class Piece:
-    """``a t^3 + b t^2 + c t + d`` on ``[start, end)`` (s)."""
+    """A cubic ``a t^3 + b t^2 + c t + d`` on ``[start, end)``, in the absolute time t (s).
+
+    Attributes:
+        start: Start of the interval (s).
+        end: End of the interval (s).
+        coeffs: (a, b, c, d).
+    """
 
     start: float
     end: float
     coeffs: tuple[float, float, float, float]
 
     def value(self, t: object, order: int = 0) -> object:
-        """The ``order``-th derivative at ``t`` (numbers or CasADi expressions)."""
+        """The piece's value or derivative.
+
+        Args:
+            t: Time (s): numbers, an array or a CasADi expression.
+            order: The derivative's order (0: the value); 4 and above give 0.
+
+        Returns:
+            The ``order``-th derivative at ``t``, of the type of ``t``.
+        """
         a, b, c, d = self.coeffs
         if order == 0:
             return ((a * t + b) * t + c) * t + d
@@ -39,7 +53,16 @@ class Piece:
 
 @dataclass(frozen=True)
 class Spline:
-    """Consecutive pieces covering ``[pieces[0].start, pieces[-1].end)``."""
+    """A piecewise cubic: consecutive pieces covering ``[pieces[0].start, pieces[-1].end)``.
+
+    At a knot the piece starting there is used (right-continuous).
+
+    Attributes:
+        pieces: The pieces, each starting where the previous ends (to 1e-12 s).
+
+    Raises:
+        InputError: The pieces are not consecutive.
+    """
 
     pieces: tuple[Piece, ...]
 
@@ -54,7 +77,16 @@ class Spline:
         return tuple(p.start for p in self.pieces) + (self.pieces[-1].end,)
 
     def sx(self, t: ca.SX, order: int = 0) -> ca.SX:
-        """Symbolic evaluation (nested ``if_else`` on ``t``), differentiable by CasADi."""
+        """Symbolic evaluation (nested ``if_else`` on ``t``), differentiable by CasADi.
+
+        Args:
+            t: Time (s), symbolic.
+            order: The derivative's order (0: the value).
+
+        Returns:
+            The ``order``-th derivative at ``t`` (SX); before the first knot the first piece, after
+                the last the last piece.
+        """
         out = self.pieces[-1].value(t, order)
         for p in reversed(self.pieces[:-1]):
             out = ca.if_else(t < p.end - 1e-12, p.value(t, order), out)  # rounding below a knot: the next piece
@@ -71,7 +103,12 @@ class Spline:
         return out
 
     def jumps(self) -> list[dict[str, float]]:
-        """Value, slope and curvature jumps where consecutive pieces meet (right minus left)."""
+        """The value, slope and curvature jumps where consecutive pieces meet.
+
+        Returns:
+            One row per interior knot: ``t`` (s), and the right minus the left limit of the
+                ``value``, the ``slope`` and the ``curvature``.
+        """
         rows = []
         for p, q in zip(self.pieces, self.pieces[1:]):
             t = q.start
@@ -100,10 +137,22 @@ def _value_rows(knots: tuple[float, ...], values: tuple[float, ...]) -> tuple[np
 
 
 def clamped(knots: tuple[float, ...], values: tuple[float, ...], v_start: float, v_end: float) -> Spline:
-    """The C2 cubic spline through ``values`` at ``knots`` with the end slopes given.
+    """The C2 cubic spline through values at knots with the end slopes given (Eqs. A.1-A.2).
 
     Conditions: each piece meets the values at its two ends (2 n), slope and curvature are
     continuous at the interior knots (2 (n - 1)), and the two end slopes: 4 n in all.
+
+    Args:
+        knots: Increasing times (s), n + 1 of them.
+        values: The values at the knots, n + 1.
+        v_start: The slope at the first knot.
+        v_end: The slope at the last knot.
+
+    Returns:
+        The spline of n pieces.
+
+    Raises:
+        InputError: Fewer than two knots, times not increasing, or not one value per knot.
     """
     n = len(knots) - 1
     if n < 1 or len(values) != n + 1 or any(b <= a for a, b in zip(knots, knots[1:])):
@@ -121,10 +170,20 @@ def clamped(knots: tuple[float, ...], values: tuple[float, ...], v_start: float,
 
 
 def periodic(knots: tuple[float, ...], values: tuple[float, ...]) -> Spline:
-    """The periodic C2 cubic spline through ``values`` (first value = last value) at ``knots``.
+    """The periodic C2 cubic spline through values at knots.
 
     Conditions: the values (2 n), slope and curvature continuous at the interior knots and
     across the period (2 n).
+
+    Args:
+        knots: Increasing times (s), n + 1 of them (n >= 2), the last one period after the first.
+        values: The values at the knots, n + 1, the first equal to the last.
+
+    Returns:
+        The spline of n pieces.
+
+    Raises:
+        InputError: Fewer than three knots, or the first and last values differ.
     """
     n = len(knots) - 1
     if n < 2 or abs(values[0] - values[-1]) > 1e-12:
@@ -141,7 +200,16 @@ def periodic(knots: tuple[float, ...], values: tuple[float, ...]) -> Spline:
 
 
 def constant(start: float, end: float, value: float) -> Piece:
-    """A resting piece."""
+    """A resting piece.
+
+    Args:
+        start: Start of the interval (s).
+        end: End of the interval (s).
+        value: The constant value.
+
+    Returns:
+        The piece ``0 t^3 + 0 t^2 + 0 t + value``.
+    """
     return Piece(start, end, (0.0, 0.0, 0.0, value))
 
 
@@ -162,6 +230,13 @@ PUBLISHED = {
 
 
 def published(name: str) -> Spline:
-    """One of the paper's splines (``x_f``, ``z_f``: the swing only, t2..t4; ``x_t``, ``z_t``:
-    one step; ``y_t``: the whole cycle), exactly as printed."""
+    """One of the paper's splines, Eqs. 1-5, exactly as printed.
+
+    Args:
+        name: ``"x_f"``, ``"z_f"`` (the swing only, t2..t4), ``"x_t"``, ``"z_t"`` (one step) or
+            ``"y_t"`` (the whole cycle).
+
+    Returns:
+        The spline (m), on the breakpoints of the reading notes.
+    """
     return Spline(tuple(Piece(a, b, c) for a, b, c in PUBLISHED[name]))

@@ -15,13 +15,27 @@ import numpy as np
 
 @dataclass(frozen=True)
 class SupportPolygon:
-    """The left sole's rectangle around the ankle (m): x forward, y left; the right mirrors y."""
+    """The sole's rectangle around the ankle, for the left foot; the right foot mirrors y.
+
+    The ``[support_polygon]`` table of a problem file; the defaults are NAO's sole.
+
+    Attributes:
+        x: (back, front) edges (m) along the sole frame's x (forward), around the ankle.
+        y: (right, left) edges (m) along the sole frame's y (left), for the left foot.
+    """
 
     x: tuple[float, float] = (-0.047, 0.110)
     y: tuple[float, float] = (-0.038, 0.050)
 
     def corners(self, foot: str) -> list[tuple[float, float]]:
-        """Counter-clockwise corners of ``foot``'s rectangle ("left"/"right") in its sole frame."""
+        """The corners of one foot's rectangle.
+
+        Args:
+            foot: ``"left"``, or ``"right"`` (y mirrored); any other value is taken as the left.
+
+        Returns:
+            The four corners (x, y) (m) in that foot's sole frame, counter-clockwise.
+        """
         (x0, x1), (y0, y1) = self.x, self.y
         if foot == "right":
             y0, y1 = -y1, -y0
@@ -34,7 +48,14 @@ def _cross(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def convex_hull(points: list[tuple[float, float]]) -> np.ndarray:
-    """Counter-clockwise hull of 2D points (Andrew's monotone chain)."""
+    """The convex hull of 2D points (Andrew's monotone chain).
+
+    Args:
+        points: The points (x, y); duplicates are dropped.
+
+    Returns:
+        The hull's vertices, shape (k, 2), counter-clockwise, without collinear points.
+    """
     pts = sorted(set(points))
 
     def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
@@ -50,8 +71,16 @@ def convex_hull(points: list[tuple[float, float]]) -> np.ndarray:
 
 
 def margin(point: np.ndarray, polygon: np.ndarray) -> float:
-    """Signed distance (m) from ``point`` to the nearest edge line of a CCW convex polygon:
-    positive inside; outside, minus the largest excursion beyond an edge."""
+    """The signed distance of a point (the ZMP) inside a convex polygon.
+
+    Args:
+        point: The point (x, y) (m), shape (2,).
+        polygon: A convex polygon's vertices (m), shape (k, 2), counter-clockwise.
+
+    Returns:
+        The distance (m) to the nearest edge line, positive inside; outside, minus the largest
+            excursion beyond an edge line.
+    """
     d = []
     for a, b in zip(polygon, np.roll(polygon, -1, axis=0)):
         e = b - a
@@ -62,7 +91,21 @@ def margin(point: np.ndarray, polygon: np.ndarray) -> float:
 def support_polygon(
     poly: SupportPolygon, stance: int, double: bool, l_sole: np.ndarray, r_sole: np.ndarray
 ) -> np.ndarray:
-    """The active support polygon in the stance sole's frame (soles flat, no turning)."""
+    """The active support polygon of a gait sample, in the stance sole's frame.
+
+    The stance sole's rectangle in single support, the convex hull of both soles in double support
+    (soles flat, no turning).
+
+    Args:
+        poly: The sole rectangle.
+        stance: 0 (the right sole stands, step 0) or 1 (the left, step 1).
+        double: Whether both soles are on the ground.
+        l_sole: The left sole's position (m), shape (3,) (only x and y are read).
+        r_sole: The right sole's position (m), shape (3,), in the same frame.
+
+    Returns:
+        The polygon's vertices (m), shape (k, 2), counter-clockwise.
+    """
     feet = [("right", r_sole), ("left", l_sole)]
     stance_foot, stance_pos = feet[stance]
     pts = list(poly.corners(stance_foot))
@@ -74,8 +117,15 @@ def support_polygon(
 
 
 def halfplanes(polygon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(A, b) with A p <= b exactly inside the CCW convex ``polygon``; rows are unit outward
-    normals, so ``b - A p`` is each edge's signed distance (m)."""
+    """The half-planes of a convex polygon: the linear ZMP constraints ``A p <= b``.
+
+    Args:
+        polygon: A convex polygon's vertices (m), shape (k, 2), counter-clockwise.
+
+    Returns:
+        The rows (A, b): A, shape (k, 2), the edges' unit outward normals; b (m), shape (k,);
+            ``A p <= b`` exactly inside, and ``b - A p`` is each edge's signed distance (m).
+    """
     edges = np.roll(polygon, -1, axis=0) - polygon
     normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1) / np.linalg.norm(edges, axis=1)[:, None]
     return normals, np.sum(normals * polygon, axis=1)

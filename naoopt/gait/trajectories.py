@@ -1,19 +1,7 @@
 """The paper's walking gait (Section 2, Eqs. 1-5, A.1-A.2) over a whole cycle, in a world frame.
 
-Frames (also in the README; the reading notes' interpretation, checked by reachability):
-
-- World: x forward, y left, z up, the ground z = 0. Step 0 (0 <= t < T_step) stands on the right
-  sole at (0, -w, 0), step 1 on the left sole at (L, +w, 0); w is half the foot separation.
-- ``x_f``, ``z_f`` (Eqs. 1-2) are the swing sole relative to the stance sole, and its height
-  above the ground (0 at rest: the paper's "FootHeight" level is the resting sole).
-- ``x_t`` (Eq. 3) is the torso relative to the stance sole; ``y_t`` (Eq. 4) the torso's lateral
-  sway from the feet's midline, over the whole cycle; ``z_t`` (Eq. 5) the height of the hip
-  joints above the ground (for NAO V5 the torso frame is 85 mm higher). Read as the hip height
-  above the ankle, the paper's 0.21 m would exceed the leg's 0.2028 m: unreachable.
-- Torso upright, soles flat, no turning: both hip yaw-pitch angles are 0.
-- Step-periodic pieces (x_f, z_f, x_t, z_t) repeat each step with the stance foot advanced by
-  L; the swing of the other foot is the same motion mirrored in y.
-- Phases: double support while the swing foot still rests (t_step < t2), single after.
+The gait's parameters, the torso's and the soles' positions in the world along the cycle, and the
+splines' jumps at the breakpoints; the frames are on the documentation's Conventions page.
 """
 
 from __future__ import annotations
@@ -29,12 +17,18 @@ from . import splines
 
 #: Tolerance of time comparisons (s): a sample at a breakpoint belongs to the piece starting there.
 EPS = 1e-12
+#: The timing of the paper's printed pieces (s), the only one ``source = "published"`` allows.
 PAPER_TIMING = {"step_time": 0.5, "t2": 0.1, "t3": 0.25}
 
 
 @dataclass(frozen=True)
 class GaitParameters:
     """Gait parameters (SI units). Defaults are the paper's gait.
+
+    The frames (the reading notes' interpretation, checked by reachability): x_f, z_f are the swing
+    sole relative to the stance sole and its height above the ground; x_t is the torso relative to
+    the stance sole, y_t its sway from the feet's midline; z_t is the height of the hip joints above
+    the ground (read as above the ankle, the paper's 0.21 m would exceed the 0.2028 m leg).
 
     Attributes:
         source: ``"published"`` (the printed coefficients, Eqs. 1-5; the paper's timing only) or
@@ -45,14 +39,24 @@ class GaitParameters:
         t3: Time of the swing's mid-point and of the torso's extremes (s).
         foot_lift: h_fmax, the swing sole's height at t3 (m).
         l_max: L_max, the swing sole's travel at t3 from its start (m).
-        torso_height_min, torso_height_max: h_tmin (at t1, t4), h_tmax (at t3) of the hips (m).
+        torso_height_min: h_tmin, the hips' height above the ground at t1 and t4 (m).
+        torso_height_max: h_tmax, the hips' height above the ground at t3 (m).
         sway: |y_tmin|, the torso's lateral excursion towards the stance foot at t3 (m).
         x_ts: The torso's lag behind the stance foot: x_t = -1.3 x_ts at t1, -x_ts at t2 (m).
         foot_separation: Lateral distance between the soles (m).
-        swing_x_slopes, swing_z_slopes, torso_x_slopes, torso_z_slopes: (start, end) slopes
-            (m/s) of those splines, the two conditions the paper's count leaves free; the
-            defaults are the published pieces' own end slopes, so the solved splines come out
-            close to the printed ones. Zeros give a gait without velocity kinks.
+        swing_x_slopes: (start, end) slopes (m/s) of x_f. This and the three below are the two
+            conditions per spline the paper's count (Eqs. A.1-A.2) leaves free; the defaults are
+            the published pieces' own end slopes, so the solved splines come out close to the
+            printed ones. Zeros give a gait without velocity kinks.
+        swing_z_slopes: (start, end) slopes (m/s) of z_f.
+        torso_x_slopes: (start, end) slopes (m/s) of x_t.
+        torso_z_slopes: (start, end) slopes (m/s) of z_t.
+
+    Raises:
+        InputError: An unknown ``source``, a value that is not a finite number (or not a pair for
+            the slopes), a step length, step time, foot lift, torso height or foot separation
+            <= 0, breakpoints not in the order 0 < t2 < t3 < step_time, or another timing than
+            the paper's (:data:`PAPER_TIMING`) with ``"published"``.
     """
 
     source: str = "published"
@@ -114,7 +118,17 @@ class GaitParameters:
         return 2 * self.step_time
 
     def splines(self) -> dict[str, splines.Spline]:
-        """``x_f``, ``z_f`` (the swing, t2..T_step), ``x_t``, ``z_t`` (a step), ``y_t`` (a cycle)."""
+        """The gait's five splines, Eqs. 1-5 (printed) or solved from Eqs. A.1-A.2.
+
+        From the constraints: x_f through -L, -L + L_max, L at t2, t3, T_step; z_f through 0,
+        h_fmax, 0; x_t through -1.3 x_ts, -x_ts, L - 1.3 x_ts at 0, t2, T_step; z_t through h_tmin,
+        h_tmax, h_tmin at 0, t3, T_step (each clamped C2 cubic with its two end slopes); y_t the
+        periodic C2 cubic through 0, -sway, 0, +sway, 0 at 0, t3, T_step, T_step + t3, T_cycle.
+
+        Returns:
+            ``x_f``, ``z_f`` (m, the swing over t2..T_step), ``x_t``, ``z_t`` (m, one step) and
+                ``y_t`` (m, the whole cycle), by name, in the absolute time of their interval (s).
+        """
         if self.source == "published":
             return {k: splines.published(k) for k in splines.PUBLISHED}
         L, T, t2, t3 = self.step_length, self.step_time, self.t2, self.t3
@@ -134,9 +148,21 @@ class GaitParameters:
 
 
 def local_quadratic(t: ca.SX, par: ca.SX) -> ca.SX:
-    """A point moving about the sample time ``t0 = par[-1]``: position ``par[0:3]`` (m), velocity
-    ``par[3:6]``, acceleration ``par[6:9]``, at time ``t`` (s): how a mapped per-sample function sees
-    a trajectory that enters it as its local state (the optimiser's torso, the preview's hips)."""
+    """A point moving with constant acceleration about a sample time.
+
+    How a mapped per-sample function sees a trajectory that enters it as its local state (the
+    optimiser's torso, the preview's hips): its AD derivatives in ``t`` at ``t0`` are the given
+    velocity and acceleration.
+
+    Args:
+        t: Time (s), symbolic.
+        par: The local state (SX), shape (10,) (any length >= 10 whose last entry is t0):
+            position ``par[0:3]`` (m), velocity ``par[3:6]`` (m/s), acceleration ``par[6:9]``
+            (m/s^2), and the sample time ``t0 = par[-1]`` (s).
+
+    Returns:
+        ``p + v (t - t0) + a (t - t0)^2 / 2`` (SX, m), shape (3,).
+    """
     dt = t - par[par.shape[0] - 1]
     return par[0:3] + par[3:6] * dt + 0.5 * par[6:9] * dt**2
 
@@ -148,19 +174,27 @@ def world_trajectories(
     hips: Callable[[ca.SX], ca.SX] | None = None,
     swing: Callable[[ca.SX], ca.SX] | None = None,
 ) -> dict[str, ca.SX]:
-    """Positions (m) in the world frame at the cycle time ``t`` (0 <= t < T_cycle).
+    """The torso's and the soles' positions in the world frame at a cycle time.
+
+    World: x forward, y left, z up, the ground z = 0. Step 0 (0 <= t < T_step) stands on the right
+    sole at (0, -w, 0), step 1 on the left sole at (L, +w, 0), w half the foot separation. The
+    step-periodic pieces (x_f, z_f, x_t, z_t) repeat each step with the stance foot advanced by L;
+    the other foot's swing is the same motion mirrored in y. The torso is upright, the soles flat,
+    with no turning. Double support lasts while the swing sole still rests (t_step < t2).
 
     Args:
         p: The gait.
-        t: Cycle time (s), symbolic.
+        t: Cycle time (s), symbolic, 0 <= t < T_cycle.
         step: 0 or 1 to build the expressions of that step only (``t`` must lie in it), or
             ``None`` for the whole cycle (selected by ``if_else`` on ``t``).
         hips: Replaces the torso splines: ``t`` -> the hip midpoint in the world (the optimiser's).
         swing: Replaces the swing splines x_f, z_f: ``t`` -> (x, z), the swing sole relative to the
             stance sole and its height, over the whole step (resting at (-L, 0) before lift-off).
 
-    Returns ``torso_hips`` (the hip-joint midpoint: x_t, y_t, z_t), ``l_sole``, ``r_sole`` (3 each),
-    and ``stance`` (0: right sole in step 0, 1: left sole in step 1), ``double`` (1 in double support).
+    Returns:
+        By name: ``torso_hips`` (the hip-joint midpoint: x_t + k L, y_t, z_t), ``l_sole``,
+            ``r_sole`` (m, 3 each, SX), ``stance`` (0: the right sole in step 0, 1: the left sole in
+            step 1) and ``double`` (1 in double support, else 0).
     """
     sp = p.splines()
     L, T, w = p.step_length, p.step_time, p.foot_separation / 2
@@ -188,7 +222,19 @@ def world_trajectories(
 
 
 def published_vs_constraints(p: GaitParameters) -> dict[str, dict[str, float]]:
-    """How far the constraint-solved splines are from the printed ones (the paper's timing)."""
+    """How far the constraint-solved splines are from the printed ones.
+
+    Args:
+        p: The gait whose parameters the constraint-solved splines take (its ``source`` is
+            ignored); compared with the printed pieces at the paper's timing.
+
+    Returns:
+        Per spline name: ``max_position_difference`` (m, over 1,000 points of its interval) and
+            ``max_coefficient_difference`` (the largest difference of a piece's coefficients).
+
+    Raises:
+        InputError: The parameters do not make a valid gait.
+    """
     pub = GaitParameters().splines()
     sol = GaitParameters(**{**{f.name: getattr(p, f.name) for f in fields(p)}, "source": "constraints"}).splines()
     out = {}
@@ -204,9 +250,20 @@ def published_vs_constraints(p: GaitParameters) -> dict[str, dict[str, float]]:
 
 
 def breakpoint_jumps(p: GaitParameters) -> list[dict[str, object]]:
-    """Jumps (right minus left limit) of value, slope and curvature of every world trajectory at
-    every breakpoint of the cycle: what rounding of the printed coefficients and the phase
-    changes leave (the published pieces are continuous in value to ~1e-4 m only)."""
+    """The jumps of every world trajectory at the breakpoints of the cycle.
+
+    What rounding of the printed coefficients and the phase changes leave: the published pieces
+    are continuous in value to ~1e-4 m only, and kink where a phase changes.
+
+    Args:
+        p: The gait.
+
+    Returns:
+        One row per breakpoint (0, t2, t3, T_step, T_step + t2, T_step + t3) and trajectory
+            (``torso_x`` ... ``r_sole_z``) whose jump is above 1e-9 m (value), 1e-6 m/s (slope) or
+            1e-3 m/s^2 (curvature): ``t`` (s), ``trajectory``, ``value``, ``slope``, ``curvature``,
+            each jump the right minus the left limit (across the cycle's end, less the 2 L advance).
+    """
     t = ca.SX.sym("t")
     w = world_trajectories(p, t)
     names = [("torso", w["torso_hips"]), ("l_sole", w["l_sole"]), ("r_sole", w["r_sole"])]

@@ -35,9 +35,11 @@ class IKSolution:
         leg: ``"left"`` or ``"right"``.
         reachable: Whether the pose is in the leg's workspace (``reach >= 0``).
         reach: Margin (m) to the workspace boundary, negative outside.
-        q: The six angles of NAO's branch (rad), ``None`` when unreachable.
-        branches: Every branch's six angles (8x6), ``None`` when unreachable.
-        within_limits: Per branch, whether all six angles are within the joint limits.
+        q: The six angles of NAO's branch (rad), HipYawPitch to AnkleRoll, ``None`` when unreachable.
+        branches: Every branch's six angles (8x6, in :data:`BRANCHES` order; 1x6 for a coupled
+            solve), ``None`` when unreachable.
+        within_limits: Per branch, whether all six angles are within the joint limits (to
+            :data:`LIMIT_TOL`).
         violations: For NAO's branch, joint name -> angle beyond its limit (rad).
         residual: Orientation residual (rad) of a coupled solve (0 for a free solve).
     """
@@ -58,15 +60,30 @@ class IKSolution:
 
 
 def solve_ik(robot: Robot, leg: str, T: object, hip_yaw_pitch: float | None = None, strict: bool = False) -> IKSolution:
-    """Solve the IK of ``leg`` for the sole pose ``T`` (4x4, torso frame), checking everything.
+    """Solve the IK of one leg numerically for a sole pose, checking reach and joint limits.
+
+    Evaluates :func:`inverse` (every branch) or, with ``hip_yaw_pitch``, :func:`inverse_coupled`.
 
     Args:
-        robot: The model.
+        robot: The model, with NAO's leg structure.
         leg: ``"left"`` or ``"right"``.
-        T: The sole's pose in the torso frame (4x4 homogeneous, metres).
+        T: The sole's pose in the torso frame: 4x4 homogeneous transform (m), shape (4, 4).
         hip_yaw_pitch: If given, the coupled solve with this HipYawPitch angle (rad).
         strict: Raise :class:`~naoopt.errors.UnreachableError` instead of returning an
             unreachable, inexact or out-of-limits solution.
+
+    Returns:
+        The solution: reachability and the reach margin (m), NAO's branch and every branch (rad),
+            each branch's joint-limit verdict, the limit violations of NAO's branch by joint (rad),
+            and the coupled solve's residual (rad). ``ok`` when reachable, within the limits and exact.
+
+    Raises:
+        InputError: ``T`` is not a 4x4 homogeneous transform of finite numbers with a rotation
+            block, or ``hip_yaw_pitch`` is not a finite number.
+        UnknownNameError: ``leg`` is neither ``"left"`` nor ``"right"``.
+        ModelError: The leg is not of NAO's form.
+        UnreachableError: With ``strict``, the solution is not ``ok``; the message says why
+            (out of reach by how much, the joints beyond their limits, or the residual).
     """
     choice(leg, "leg", LEGS)
     T = pose(T, "T")

@@ -1,18 +1,8 @@
 """The paper's Denavit-Hartenberg formulation of one leg (Table 1, frames 0-6, Eq. 8).
 
-Table 1 follows Craig's modified convention (the paper cites Craig [23]):
-``T_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)``, read from the foot (frame 0) up:
-theta_1..theta_3 are the ankle roll, ankle pitch and knee, frame 4_0 is the fixed thigh offset,
-theta_4..theta_6 the hip pitch, roll and yaw-pitch, whose frames share an origin.
-
-Interpretation of the table's three extra rows (found by checking every placement against the
-tree model; the table does not say where they go): ``4_2 = Rotx(-pi/2) Rotz(-pi/2)`` is the base
-rotation from the foot (ankle-roll) frame to frame 0, and ``6_0 = Rotx(pi/2) Rotz(pi/2)`` is a fixed
-rotation between frames 5 and 6 (``4_1``, the inverse of ``4_2``, maps frame 0 back to the
-foot). With them, the printed rows (alpha_6 = -pi/4 left, +pi/4 right, theta_6 - 3 pi/4) give
-NAO's legs exactly. The chain runs foot to hip, against NAOqi's direction, so each
-``theta_i = -q`` of the NAOqi joint; the final constant rotation aligning frame 6 with the
-torso's axes follows from the paper's statement that all frames are aligned when every angle is 0.
+Craig's modified convention, read from the foot (frame 0) up to the hip; a cross-check of the
+tree model, not used by the later stages. How Table 1 is read is on the documentation's
+Kinematics page.
 """
 
 from __future__ import annotations
@@ -30,7 +20,21 @@ _P = np.pi
 
 
 def dh_table(robot: Robot, leg: str) -> tuple[tuple[str, float, float, float, float], ...]:
-    """Table 1 for ``leg``: rows (frame, alpha_{i-1} (rad), a_{i-1} (m), d_i (m), theta offset (rad))."""
+    """The paper's Table 1 for one leg, with the model's thigh and tibia lengths.
+
+    Args:
+        robot: A model with NAO's leg structure (see :func:`~naoopt.kinematics.leg_geometry`).
+        leg: ``"left"`` or ``"right"`` (alpha_6 = -pi/4 left, +pi/4 right).
+
+    Returns:
+        Seven rows (frame, alpha_{i-1} (rad), a_{i-1} (m), d_i (m), theta offset (rad)), frames
+            ``"1"``, ``"2"``, ``"3"``, ``"4_0"`` (the fixed thigh offset, theta = 0), ``"4"``, ``"5"``,
+            ``"6"`` (offset -3 pi/4), foot to hip.
+
+    Raises:
+        UnknownNameError: ``leg`` is neither ``"left"`` nor ``"right"``.
+        ModelError: The leg is not of NAO's form.
+    """
     g = leg_geometry(robot, leg)
     alpha6 = -_P / 4 if leg == "left" else _P / 4
     return (
@@ -51,12 +55,28 @@ def _craig(alpha: float, a: float, d: float, theta: ca.SX) -> ca.SX:
 
 @cache
 def dh_forward(robot: Robot, leg: str) -> ca.Function:
-    """The leg's DH chain, Eq. 8.
+    """The leg's DH chain of Table 1, Eq. 8, in Craig's modified convention.
+
+    Each row is ``T_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)``, with ``theta_i = -q`` of
+    the NAOqi joint (the chain runs foot to hip, against NAOqi's direction). Interpretation: the
+    table's extra rows ``4_2 = Rotx(-pi/2) Rotz(-pi/2)`` and ``6_0 = Rotx(pi/2) Rotz(pi/2)`` are the
+    base rotation from the ankle-roll frame to frame 0 and a fixed rotation between frames 5 and 6;
+    with them the printed rows give NAO's legs exactly. A last constant rotation aligns frame 6
+    with the torso's axes at zero angles (the paper's frames are all aligned there).
+
+    Args:
+        robot: A model with NAO's leg structure (see :func:`~naoopt.kinematics.leg_geometry`).
+        leg: ``"left"`` or ``"right"``.
 
     Returns:
-        ``casadi.Function`` ``dh_<leg>``: ``q`` (6 NAOqi angles of the leg, hip yaw-pitch
-        first, rad) -> ``T06`` (4x4, frame 6 in frame 0, Eq. 8) and ``T`` (4x4, the hip centre
-        with the torso's axes, in the ankle-roll frame: comparable with the tree model).
+        ``casadi.Function`` ``dh_<leg>``, built once per (model, leg) and cached. Input ``q``:
+            the leg's 6 NAOqi angles (rad), shape (6,), HipYawPitch first. Outputs ``T06`` (4x4, m:
+            frame 6 in frame 0, Eq. 8) and ``T`` (4x4, m: the hip centre with the torso's axes, in
+            the ankle-roll frame, comparable with the tree model).
+
+    Raises:
+        UnknownNameError: ``leg`` is neither ``"left"`` nor ``"right"``.
+        ModelError: The leg is not of NAO's form.
     """
     rows = dh_table(robot, leg)
     q = ca.SX.sym("q", 6)

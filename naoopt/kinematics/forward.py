@@ -19,7 +19,16 @@ N_Q = 12
 
 
 def link_poses(tree: Tree, q: ca.SX) -> list[ca.SX]:
-    """Poses (4x4) of all links of ``tree`` in its root frame, for joint angles ``q`` (12)."""
+    """The poses of all links of a rooted tree, Eqs. 6-7 and 13.
+
+    Args:
+        tree: The rooted tree (:meth:`~naoopt.models.Robot.tree`).
+        q: Joint angles (rad), symbolic, shape (12,), in ``JOINT_NAMES`` order.
+
+    Returns:
+        One 4x4 homogeneous transform (SX, m) per link, in link order: the link's frame (after its
+            joint's rotation) in the root frame.
+    """
     poses: list[ca.SX] = []
     for link in tree.links:
         T = ca.SX.eye(4) if link.parent < 0 else poses[link.parent] @ ca.SX(link.placement)
@@ -30,14 +39,23 @@ def link_poses(tree: Tree, q: ca.SX) -> list[ca.SX]:
 
 
 def frame_pose(tree: Tree, poses: list[ca.SX], frame: str) -> ca.SX:
-    """Pose of a named frame of ``tree`` in its root frame, from :func:`link_poses`."""
+    """The pose of a named frame of a rooted tree.
+
+    Args:
+        tree: The rooted tree.
+        poses: Its link poses, from :func:`link_poses`.
+        frame: A key of ``tree.frames``: a named frame of the model, a joint's name or ``"torso"``.
+
+    Returns:
+        The frame's 4x4 homogeneous transform (SX, m) in the root frame.
+    """
     index, X = tree.frames[frame]
     return poses[index] @ ca.SX(X)
 
 
 @cache
 def forward(robot: Robot, frame: str, root: str = "torso") -> ca.Function:
-    """The pose of ``frame`` as a function of the 12 joint angles.
+    """The pose of a frame as a function of the 12 joint angles (Eqs. 6-7, 13-16).
 
     Args:
         robot: The model.
@@ -48,8 +66,14 @@ def forward(robot: Robot, frame: str, root: str = "torso") -> ca.Function:
             a sole (``"l_sole"``, ``"r_sole"``).
 
     Returns:
-        ``casadi.Function`` ``fk_<frame>``: ``q`` (12, rad, ``joint_names`` order) -> ``T``
-        (4x4 homogeneous transform, metres).
+        ``casadi.Function`` ``fk_<frame>`` (``fk_<frame>_in_<root>`` for a sole root), built once
+            per (model, frame, root) and cached. Input ``q``: joint angles (rad), shape (12,), in
+            ``JOINT_NAMES`` order. Output ``T``: the frame's pose in the root frame, 4x4 homogeneous
+            transform (m).
+
+    Raises:
+        UnknownNameError: ``frame`` is not a frame of the model, or ``root`` not one of
+            ``"torso"``, ``"l_sole"``, ``"r_sole"``.
     """
     choice(frame, "frame", (*robot.frame_names, "torso"))
     choice(root, "root", ROOTS)

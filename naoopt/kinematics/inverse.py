@@ -1,17 +1,8 @@
 """Closed-form inverse kinematics of one NAO leg by Pieper's method (Section 3.1, Eqs. 9-12).
 
-NAO's three hip axes meet in one point (the paper's frames 4-6 share an origin, Eq. 9), so the
-position of the hip seen from the ankle fixes the knee, the ankle pitch and the ankle roll
-(the paper's theta_1..theta_3 of its foot-up chain, Eqs. 10-11), and the remaining rotation
-``R_hip = R_foot Rx(-q_AnkleRoll) Ry(-q_Knee - q_AnklePitch)`` (Eq. 12) gives the three hip
-angles as a ZXY Euler decomposition in the frame where the yaw-pitch axis is z (the paper's
-``theta_6 - 3 pi / 4`` offset of Table 1 is that frame's tilt for the left leg).
-
-Everything is CasADi SX, so the solutions are differentiable and code-generatable. Angle
-branches (8): knee bent forward or backward, ankle roll within +-pi/2 or beyond, hip roll within
-+-pi/2 of the yaw-pitch frame's tilt or beyond; the first (knee >= 0, the other two within) is
-NAO's, and holds for every pose of NAO's joint ranges with the knee bent forward. Unreachable poses are flagged by the
-``reach`` output (m, negative outside the leg's workspace), never by NaN.
+CasADi SX throughout (differentiable, code-generatable): the free solve with its 8 angle branches,
+the solve with the hip yaw-pitch given, and the leg geometry they need. The method and the branches
+are described on the documentation's Kinematics page.
 """
 
 from __future__ import annotations
@@ -29,7 +20,15 @@ from ..models import LEGS, Robot
 
 @dataclass(frozen=True)
 class LegGeometry:
-    """What the closed form needs of one leg; see :func:`leg_geometry`."""
+    """What the closed form needs of one leg; see :func:`leg_geometry`.
+
+    Attributes:
+        hip: The hip joint centre in the torso frame (m), shape (3,).
+        yaw_axis: The hip yaw-pitch axis, unit, in the torso frame, shape (3,).
+        thigh: Hip to knee (m).
+        tibia: Knee to ankle (m).
+        ankle_to_sole: The sole frame in the ankle-roll frame, 4x4 homogeneous transform (m).
+    """
 
     hip: np.ndarray  # hip joint centre in the torso frame (m)
     yaw_axis: np.ndarray  # hip yaw-pitch axis (unit, in the torso frame)
@@ -39,9 +38,22 @@ class LegGeometry:
 
 
 def leg_geometry(robot: Robot, leg: str) -> LegGeometry:
-    """Check that ``leg`` has NAO's structure and return its parameters.
+    """Check that a leg has NAO's structure and return what the closed-form IK needs of it.
+
+    NAO's structure: the hip roll, hip pitch, knee, ankle pitch and ankle roll turn about x, y, y,
+    y, x; no placement rotates; the three hip axes meet; knee and ankle lie straight below the
+    hip; the yaw-pitch axis lies in the y-z plane; the sole is fixed to the ankle roll.
+
+    Args:
+        robot: The model.
+        leg: ``"left"`` or ``"right"``.
+
+    Returns:
+        The hip centre and yaw-pitch axis in the torso frame, the thigh and tibia lengths (m) and
+            the sole in the ankle-roll frame.
 
     Raises:
+        UnknownNameError: ``leg`` is neither ``"left"`` nor ``"right"``.
         ModelError: The leg is not of NAO's form (hip axes not meeting, axes not x/y, offsets
             not along the leg), for which the closed form does not hold.
     """
@@ -138,12 +150,22 @@ def _solve(g: LegGeometry, T: ca.SX, knee: float, roll: float, hip: float) -> tu
     return ca.vertcat(q1, q2, q3, q4, q5, q6), margin
 
 
+#: The 8 angle branches (knee, roll, hip), each +1 or -1: the knee bent forward (+1) or backward,
+#: the ankle roll within +-pi/2 or beyond, the hip roll within +-pi/2 of the yaw-pitch frame's tilt
+#: or beyond. The first, (1, 1, 1), is NAO's: it holds every pose of NAO's joint ranges with the
+#: knee bent forward.
 BRANCHES = tuple((k, r, h) for k in (1.0, -1.0) for r in (1.0, -1.0) for h in (1.0, -1.0))
 
 
 @cache
 def inverse(robot: Robot, leg: str, branches: bool = False) -> ca.Function:
-    """Closed-form IK of ``leg`` ("left" or "right").
+    """Closed-form IK of one leg by Pieper's method, Eqs. 9-12.
+
+    The hip seen from the ankle (Eq. 9) gives the knee (Eqs. 10-11), the ankle pitch and the ankle
+    roll; the remaining rotation (Eq. 12) gives the three hip angles, a ZXY decomposition in the
+    frame where the yaw-pitch axis is z. The rotations of Eq. 12 are built from the normalised
+    atan2 arguments and angle-sum formulas, without trigonometry of the angles found. With the hip
+    on the ankle's x axis the ankle roll is free and taken as 0 (pi on the other roll branch).
 
     Args:
         robot: A model with NAO's leg structure (all built-in models and NAO's URDF).
@@ -151,12 +173,17 @@ def inverse(robot: Robot, leg: str, branches: bool = False) -> ca.Function:
         branches: Also output every solution branch.
 
     Returns:
-        ``casadi.Function`` ``ik_<leg>``: ``T`` (4x4 pose of the sole in the torso frame) ->
-        ``q`` (6: HipYawPitch, HipRoll, HipPitch, KneePitch, AnklePitch, AnkleRoll, rad, NAO's
-        branch), ``reach`` (m: >= 0 where the pose is reachable, else minus the distance by
-        which the ankle is out of reach; where negative, ``q`` is the nearest stretched or
-        folded leg and must not be used), and with ``branches=True`` ``q_all`` (6x8, one
-        branch a column, in :data:`BRANCHES` order).
+        ``casadi.Function`` ``ik_<leg>`` (``ik_<leg>_branches`` with ``branches``), built once and
+            cached. Input ``T``: the sole's pose in the torso frame, 4x4 homogeneous transform (m).
+            Outputs ``q``: the leg's angles (rad), shape (6,), HipYawPitch, HipRoll, HipPitch,
+            KneePitch, AnklePitch, AnkleRoll, on NAO's branch; ``reach`` (m): >= 0 where the pose is
+            reachable, else minus the distance by which the ankle is out of reach (``q`` is then the
+            nearest stretched or folded leg and must not be used; never NaN); with ``branches=True``
+            ``q_all``: shape (6, 8), one branch a column, in :data:`BRANCHES` order.
+
+    Raises:
+        UnknownNameError: ``leg`` is neither ``"left"`` nor ``"right"``.
+        ModelError: The leg is not of NAO's form (:func:`leg_geometry`).
     """
     g = leg_geometry(robot, leg)
     T = ca.SX.sym("T", 4, 4)
@@ -170,17 +197,26 @@ def inverse(robot: Robot, leg: str, branches: bool = False) -> ca.Function:
 
 @cache
 def inverse_coupled(robot: Robot, leg: str) -> ca.Function:
-    """IK of ``leg`` with its HipYawPitch given (NAO's two yaw-pitch joints are one motor).
+    """IK of one leg with its HipYawPitch given (NAO's two yaw-pitch joints are one motor).
 
     With the yaw-pitch angle fixed, the hip roll, hip pitch and knee place the ankle exactly
     (where it is in reach) and the two ankle joints orient the foot; the one orientation
-    component left, a turn about the sole's z axis, is the residual.
+    component left, a turn about the sole's z axis, is the residual. The knee is bent forward.
+
+    Args:
+        robot: A model with NAO's leg structure.
+        leg: ``"left"`` or ``"right"``.
 
     Returns:
-        ``casadi.Function`` ``ik_<leg>_coupled``: ``T`` (4x4 sole pose in the torso frame),
-        ``hip_yaw_pitch`` (rad) -> ``q`` (6, its first entry the given angle), ``residual``
-        (rad, signed turn about the sole z axis from the reached to the asked orientation; 0
-        when the pose is exactly reachable), ``reach`` (m, as in :func:`inverse`).
+        ``casadi.Function`` ``ik_<leg>_coupled``, built once and cached. Inputs ``T``: the sole's
+            pose in the torso frame, 4x4 homogeneous transform (m); ``hip_yaw_pitch`` (rad). Outputs
+            ``q``: the leg's 6 angles (rad), its first entry the given angle; ``residual`` (rad): the
+            signed turn about the sole's z axis from the reached to the asked orientation, 0 when the
+            pose is exactly reachable; ``reach`` (m), as in :func:`inverse`.
+
+    Raises:
+        UnknownNameError: ``leg`` is neither ``"left"`` nor ``"right"``.
+        ModelError: The leg is not of NAO's form (:func:`leg_geometry`).
     """
     g = leg_geometry(robot, leg)
     lt, lb = g.thigh, g.tibia

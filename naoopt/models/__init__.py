@@ -21,18 +21,43 @@ BUILTIN = ("paper", "nao_v5")
 
 @cache
 def paper() -> Robot:
-    """The paper's 12-joint, 5-mass model (see :mod:`naoopt.models.paper`)."""
+    """The paper's 12-joint, 5-mass model, built once and cached.
+
+    Returns:
+        The model ``"paper"`` (3.110 kg, no rotor inertia): see :func:`naoopt.models.paper.paper`
+            for how the paper's Tables 2-4 are read.
+    """
     return _paper()
 
 
 @cache
 def nao_v5() -> Robot:
-    """NAO H25 V5's legs with the head and arms lumped in the torso (see :mod:`naoopt.models.nao_v5`)."""
+    """NAO H25 V5's legs with the head and arms lumped into the torso, built once and cached.
+
+    Returns:
+        The model ``"nao_v5"`` (5.305 kg, with the motors' rotor inertia): see
+            :func:`naoopt.models.nao_v5.nao_v5` for the sources of its numbers.
+    """
     return _nao_v5()
 
 
 def load(spec: str) -> Robot:
-    """A model by name (``"paper"``, ``"nao_v5"``) or by the path of a URDF file."""
+    """A model by name or by the path of a URDF file.
+
+    Problem files name their model the same way.
+
+    Args:
+        spec: ``"paper"`` or ``"nao_v5"`` (a built-in model, cached), or the path of a NAO
+            description file, read by :func:`from_urdf` with its defaults (no ``foot_height``, the
+            file's armature).
+
+    Returns:
+        The model.
+
+    Raises:
+        InputError: ``spec`` is neither a built-in name nor an existing, well-formed URDF file.
+        ModelError: The URDF lacks a leg joint, the ``torso`` link or a sole link.
+    """
     if spec == "paper":
         return paper()
     if spec == "nao_v5":

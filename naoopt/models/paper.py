@@ -1,28 +1,7 @@
-"""The paper's 12-joint, 5-mass model (Hashemi & Ghaffari Jadidi, Tables 2-4, Eqs. 13-16).
+"""The paper's 12-joint, 5-mass model (Hashemi & Ghaffari Jadidi, Tables 2-4, Eqs. 13-16), rooted at the torso.
 
-The paper writes one chain from the right (support) foot up the right leg, across the hips and
-down the left leg (joints theta_1..theta_12 = RAnkleRoll ... LAnkleRoll, Table 2), with joint
-vectors ``L_i`` (Table 3) and five masses, each riding after the last joint before it (Eq. 15).
-Here the same mechanism is rooted at the torso as every model of the package is; the chain
-angles of the paper's right leg are the negatives of NAOqi's angles (its frames run foot to hip).
-
-Interpretations (also in the README):
-
-- Torso frame: the midpoint between the two hip joints (the paper has no hip offset below a
-  torso origin; L_7 = 100 mm spans the hips).
-- Joint vectors: tibia L_3 = L_11 = 102.75 mm, thigh L_4 = L_10 = 100 mm (Table 3).
-- Masses (Table 4, grams): m1 = 435.98 (right shank and foot) rides on the right tibia, m2 =
-  605.72 (right thigh) on the right thigh, m3 = 1026.28 (torso) on the torso, m4 on the left
-  thigh, m5 (printed "m_6", a typo) on the left tibia. The CoM vectors of Table 3 are given
-  from the joint before each mass in the paper's chain (m1 from the right ankle, m2 from the
-  right knee, m3 from the right hip, m4 from the left hip, m5 from the left knee), so e.g. the
-  right thigh's CoM is 100 - 66.79 = 33.21 mm below the hip, as the left thigh's (-33.21) is.
-  No mass rides on the ankle links or the feet: which is why the paper finds T11 = T12 = 0.
-- Inertias (Table 4) are diagonal, kg m^2, about each CoM, axes parallel to the torso's at zero.
-- The soles are 45.19 mm below the ankles (NAO's FootHeight; the paper gives none).
-- The yaw-pitch axes are NAO's, (0, 1, -1)/sqrt(2) left and (0, 1, 1)/sqrt(2) right (Table 2
-  says "Y-Z").
-- Joint and torque limits, which the paper does not give, are NAO V5's (see ``nao_v5``).
+How its tables are read is in the documentation's design notes (Interpretations of the paper) and
+on its Models page.
 """
 
 from __future__ import annotations
@@ -39,7 +18,22 @@ _SHANK_I = (0.0012, 0.0, 0.0, 0.0012, 0.0, 0.0006)
 
 
 def paper() -> Robot:
-    """The paper's model (see the module docstring for every interpretation)."""
+    """The paper's model, read from its Tables 2-4 and rooted at the torso.
+
+    The paper's chain runs from the right foot to the left (theta_1..theta_12 = RAnkleRoll ...
+    LAnkleRoll, Table 2; its right-leg angles are the negatives of NAOqi's). Read here: the torso
+    frame is the midpoint between the hip joints (L_7 = 100 mm spans them); tibia 102.75 mm, thigh
+    100 mm (Table 3); the masses of Table 4 are grams, the fifth printed ``m_6`` is m5, and each
+    rides after the last joint before it in the chain (Eq. 15: m1 on the right tibia, m2 on the
+    right thigh, m3 on the torso, m4 on the left thigh, m5 on the left tibia), its Table 3 CoM
+    vector measured from that joint; nothing rides on the ankle links (hence the paper's T11 =
+    T12 = 0); the inertias are diagonal about each CoM; the soles are 45.19 mm below the ankles
+    (NAO's FootHeight); the yaw-pitch axes are NAO's; the joint and torque limits, which the paper
+    does not give, are NAO V5's; there is no rotor inertia.
+
+    Returns:
+        The model ``"paper"``: 3.110 kg on five bodies.
+    """
     v5 = nao_v5()
     s = 1.0 / 2.0**0.5
     bodies = {

@@ -35,7 +35,16 @@ def _vec3(value: object, what: str) -> Vec3:
 
 @dataclass(frozen=True)
 class Placement:
-    """A fixed rigid transform: ``xyz`` (m) and a row-major rotation matrix ``rotation``."""
+    """A fixed rigid transform: a translation and a rotation (a child frame in its parent's).
+
+    Attributes:
+        xyz: Translation (m), 3 numbers: the child frame's origin in the parent frame.
+        rotation: Rotation matrix, 9 numbers row-major: the child frame's axes in the parent frame.
+
+    Raises:
+        ModelError: ``xyz`` is not 3 finite numbers, or ``rotation`` is not a rotation matrix
+            (orthonormal to 1e-9, determinant +1).
+    """
 
     xyz: Vec3 = (0.0, 0.0, 0.0)
     rotation: tuple[float, ...] = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
@@ -49,12 +58,34 @@ class Placement:
 
     @classmethod
     def from_matrix(cls, T: np.ndarray) -> Placement:
-        """From a 4x4 homogeneous transform."""
+        """The placement of a 4x4 homogeneous transform.
+
+        Args:
+            T: Homogeneous transform, shape (4, 4), translation in m; its upper-left 3x3 block must
+                be a rotation matrix.
+
+        Returns:
+            The placement with ``T``'s translation and rotation.
+
+        Raises:
+            ModelError: The rotation block is not a rotation matrix.
+        """
         return cls(tuple(T[:3, 3]), tuple(T[:3, :3].reshape(-1)))
 
     @classmethod
     def from_rpy(cls, xyz: Vec3, rpy: Vec3 = (0.0, 0.0, 0.0)) -> Placement:
-        """From URDF's ``xyz`` and ``rpy`` (R = Rz(yaw) Ry(pitch) Rx(roll))."""
+        """The placement of a URDF ``<origin>``.
+
+        Args:
+            xyz: Translation (m), 3 numbers, URDF's ``xyz``.
+            rpy: Roll, pitch, yaw (rad), URDF's ``rpy``: R = Rz(yaw) Ry(pitch) Rx(roll).
+
+        Returns:
+            The placement.
+
+        Raises:
+            ModelError: ``xyz`` is not 3 finite numbers.
+        """
         return cls(xyz, tuple(sp.rpy_to_matrix(rpy).reshape(-1)))
 
     @property
@@ -65,9 +96,17 @@ class Placement:
 
 @dataclass(frozen=True)
 class Inertia:
-    """Mass (kg), CoM (m, in the body frame) and inertia about the CoM (kg m^2, body axes).
+    """A rigid body's mass, centre of mass and inertia tensor, in the frame of the body.
 
-    ``inertia`` is (ixx, ixy, ixz, iyy, iyz, izz), as in URDF.
+    Attributes:
+        mass: Mass (kg), >= 0.
+        com: Centre of mass (m), 3 numbers, in the body frame.
+        inertia: Inertia tensor about the CoM with the body frame's axes (kg m^2), as URDF's
+            (ixx, ixy, ixz, iyy, iyz, izz); positive semi-definite.
+
+    Raises:
+        ModelError: The mass is negative or not finite, ``com`` is not 3 finite numbers, or
+            ``inertia`` is not 6 numbers of a positive semi-definite tensor.
     """
 
     mass: float = 0.0
@@ -88,7 +127,21 @@ class Inertia:
 
     @classmethod
     def from_matrix(cls, mass: float, com: object, I: np.ndarray) -> Inertia:
-        """From a 3x3 inertia tensor about the CoM."""
+        """A body from a 3x3 inertia tensor.
+
+        Args:
+            mass: Mass (kg).
+            com: Centre of mass (m), 3 numbers, in the body frame.
+            I: Inertia tensor about the CoM (kg m^2), shape (3, 3), body axes; symmetrised as
+                (I + I^T) / 2.
+
+        Returns:
+            The body.
+
+        Raises:
+            ModelError: As the constructor (a negative mass, a tensor that is not positive
+                semi-definite, ...).
+        """
         I = 0.5 * (np.asarray(I, dtype=float) + np.asarray(I, dtype=float).T)
         return cls(mass, _vec3(com, "com"), (I[0, 0], I[0, 1], I[0, 2], I[1, 1], I[1, 2], I[2, 2]))
 
@@ -99,10 +152,19 @@ class Inertia:
         return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
 
     def transformed(self, T: np.ndarray) -> Inertia:
-        """This body expressed in a frame F, given T = the pose of this body's frame in F.
+        """This body expressed in another frame F.
 
         Computed with exactly rounded sums (:func:`math.fsum`), so the result does not depend on
-        the BLAS build: an identity rotation keeps every number as it was."""
+        the BLAS build: an identity rotation keeps every number as it was.
+
+        Args:
+            T: The pose of this body's frame in F: a homogeneous transform, shape (4, 4) (or
+                nested lists), translation in m.
+
+        Returns:
+            The same body in F: its CoM ``R com + p`` and its inertia ``R I R^T`` (about the CoM,
+                with F's axes), the mass unchanged.
+        """
         R = [[float(T[a][b]) for b in range(3)] for a in range(3)]
         I = self.matrix.tolist()
         com = [math.fsum([R[a][b] * self.com[b] for b in range(3)] + [float(T[a][3])]) for a in range(3)]
@@ -116,7 +178,15 @@ class Inertia:
 
         Every sum is exactly rounded (:func:`math.fsum`), so the result does not depend on the
         order of ``bodies``, and mirror-image bodies cancel exactly (a symmetric CoM is 0, not
-        1e-18)."""
+        1e-18).
+
+        Args:
+            bodies: The bodies, all expressed in the same frame.
+
+        Returns:
+            One body: the total mass (kg), the mass-weighted CoM (m) and the inertia about that
+                CoM (kg m^2); for a total mass of 0, the sum of the tensors with the CoM at the origin.
+        """
         bodies = list(bodies)
         m = math.fsum(b.mass for b in bodies)
         if m == 0.0:
@@ -146,13 +216,18 @@ class Joint:
         name: NAOqi name, e.g. ``"LKneePitch"``.
         parent: The parent joint's name, or ``None`` for the torso.
         placement: This joint's frame in its parent's frame, at zero angle of this joint.
-        axis: Unit rotation axis in this joint's frame.
-        lower, upper: Angle limits (rad).
+        axis: Unit rotation axis in this joint's frame (normalised if within 1e-5 of unit length).
+        lower: Lower angle limit (rad).
+        upper: Upper angle limit (rad), above ``lower``.
         effort: Torque limit (N m), or ``None`` if unknown.
         velocity: Speed limit (rad/s), or ``None`` if unknown.
         body: The link moving with this joint, in this joint's frame.
         armature: The motor's reflected rotor inertia (kg m^2): the rotor's inertia times the
             gear ratio squared, felt as ``armature * qdd`` on this joint's torque (0: none).
+
+    Raises:
+        ModelError: A negative or non-finite armature, an axis that is not a unit vector, limits
+            that are not finite with ``lower < upper``, or an effort or velocity limit <= 0.
     """
 
     name: str
@@ -186,7 +261,13 @@ class Joint:
 
 @dataclass(frozen=True)
 class Frame:
-    """A named frame fixed to a joint's body (``parent=None``: to the torso)."""
+    """A named frame fixed to a joint's body or to the torso.
+
+    Attributes:
+        name: The frame's name, e.g. ``"l_sole"``.
+        parent: The joint whose body carries the frame, or ``None`` for the torso.
+        placement: The frame in the parent joint's frame (the torso frame for ``None``).
+    """
 
     name: str
     parent: str | None
@@ -194,7 +275,14 @@ class Frame:
 
 
 def leg_frames(foot_height: float) -> tuple[Frame, ...]:
-    """NAO's ankle frames (the ankle-roll joint origins) and soles ``foot_height`` (m) below them."""
+    """NAO's ankle frames (the ankle-roll joint origins) and soles below them.
+
+    Args:
+        foot_height: The soles' distance below the ankle-roll axes (m).
+
+    Returns:
+        The frames ``l_ankle``, ``r_ankle``, ``l_sole``, ``r_sole``, on ``LAnkleRoll`` and ``RAnkleRoll``.
+    """
     sole = Placement((0.0, 0.0, -foot_height))
     return (
         Frame("l_ankle", "LAnkleRoll"),

@@ -1,13 +1,7 @@
-"""The robot as data: bodies, joints and frames of NAO's two legs, and their re-rooted trees.
+"""The robot as data: :class:`Robot`, NAO's torso and two legs (12 joints, their bodies, named frames).
 
-A :class:`Robot` is a kinematic tree rooted at the torso. Each of the 12 leg joints carries the
-body (link) that moves with it; joints are listed in :data:`JOINT_NAMES` order, NAOqi's, which
-is the order of every joint vector in the package. Angles use NAOqi's zero positions and signs,
-lengths are metres, masses kilograms, inertias kg m^2 about the body's CoM in the body frame.
-
-:meth:`Robot.tree` gives the same mechanism rooted at the torso or at a sole. Rooting at a sole
-reverses the joints between that sole and the torso (each reversed joint turns about the negated
-axis, so its angle keeps NAOqi's sign); the symbolic dynamics and the URDF writer both read it.
+Joints are in :data:`JOINT_NAMES` order with NAOqi's zero positions and signs; SI units, inertias
+about each body's CoM in its frame. :meth:`Robot.tree` roots the mechanism at the torso or a sole.
 """
 
 from __future__ import annotations
@@ -52,7 +46,11 @@ class Robot:
         torso: The torso body, everything not in the legs lumped in (torso frame).
         joints: The 12 leg joints in :data:`JOINT_NAMES` order.
         frames: Named frames; at least :data:`REQUIRED_FRAMES`.
-        source: Where the numbers come from.
+        source: Where the numbers come from (not part of :attr:`parameter_hash`).
+
+    Raises:
+        ModelError: The joints are not :data:`JOINT_NAMES` in that order, a joint's parent is not
+            an earlier joint, a required frame is missing, or a frame hangs from no joint.
     """
 
     name: str
@@ -114,8 +112,20 @@ class Robot:
         return np.array([j.armature for j in self.joints])
 
     def with_armature(self, armature: object) -> Robot:
-        """This model with the reflected rotor inertias ``armature`` (kg m^2): one number for every
-        joint, 12 numbers in :data:`JOINT_NAMES` order, or a dict joint name -> value (others kept)."""
+        """This model with other reflected rotor inertias.
+
+        Args:
+            armature: The motors' reflected rotor inertias (kg m^2): one number for every joint,
+                12 numbers in :data:`JOINT_NAMES` order, or a dict joint name -> value (the joints
+                it does not name keep theirs).
+
+        Returns:
+            A copy of this model with those armatures (its ``parameter_hash`` changes with them).
+
+        Raises:
+            UnknownNameError: A key of the dict is not a leg joint's name.
+            ModelError: Neither one nor 12 numbers, or a value that is negative or not finite.
+        """
         if isinstance(armature, dict):
             for name in armature:
                 choice(name, "armature joint", JOINT_NAMES)
@@ -150,12 +160,33 @@ class Robot:
         return digest({"name": self.name, "torso": self.torso, "joints": self.joints, "frames": self.frames})
 
     def joint(self, name: str) -> Joint:
-        """The joint called ``name``."""
+        """A joint by name.
+
+        Args:
+            name: A NAOqi leg joint name, one of :data:`JOINT_NAMES`.
+
+        Returns:
+            The joint.
+
+        Raises:
+            UnknownNameError: ``name`` is not a leg joint.
+        """
         choice(name, "joint", JOINT_NAMES)
         return self.joints[JOINT_NAMES.index(name)]
 
     def frame(self, name: str) -> Frame:
-        """The named frame ``name`` (joint frames included, as identity frames on that joint)."""
+        """A frame by name.
+
+        Args:
+            name: One of :attr:`frame_names`: a named frame (``"l_sole"``, ``"r_ankle"``, ...) or a
+                joint's name.
+
+        Returns:
+            The frame; for a joint's name, the identity frame on that joint (``Frame(name, name)``).
+
+        Raises:
+            UnknownNameError: The model has no such frame.
+        """
         choice(name, "frame", self.frame_names)
         for f in self.frames:
             if f.name == name:
@@ -163,16 +194,50 @@ class Robot:
         return Frame(name, name)
 
     def leg_chain(self, leg: str) -> tuple[Joint, ...]:
-        """The six joints of ``leg`` ("left" or "right"), hip to ankle."""
+        """The six joints of one leg, hip to ankle.
+
+        Args:
+            leg: ``"left"`` or ``"right"``.
+
+        Returns:
+            HipYawPitch, HipRoll, HipPitch, KneePitch, AnklePitch and AnkleRoll of that leg.
+
+        Raises:
+            UnknownNameError: ``leg`` is neither ``"left"`` nor ``"right"``.
+        """
         choice(leg, "leg", LEGS)
         return self.joints[:6] if leg == "left" else self.joints[6:]
 
     # --- rooted trees ---------------------------------------------------------------------
     def tree(self, root: str = "torso") -> Tree:
-        """The mechanism rooted at ``root`` ("torso", "l_sole" or "r_sole")."""
+        """The mechanism as a tree rooted at the torso or at a sole.
+
+        Rooting at a sole reverses the joints between that sole and the torso: each reversed joint
+        turns about its negated axis, so its angle keeps NAOqi's sign. The symbolic kinematics and
+        dynamics and the URDF writer read this tree.
+
+        Args:
+            root: ``"torso"``, ``"l_sole"`` or ``"r_sole"``.
+
+        Returns:
+            The links in topological order from ``root``, and every named frame on its link.
+
+        Raises:
+            UnknownNameError: ``root`` is not one of :data:`ROOTS`.
+        """
         choice(root, "root", ROOTS)
         return build_tree(self, root)
 
     def to_urdf(self, path: object, root: str = "torso") -> None:
-        """Write the model as a URDF rooted at ``root`` (see :mod:`naoopt.models.urdf`)."""
+        """Write the model as a URDF file (no meshes), replacing the file atomically.
+
+        Args:
+            path: The file to write (str or path-like); its folder must exist.
+            root: ``"torso"``, or a sole (``"l_sole"``, ``"r_sole"``): the joints from that sole to
+                the torso are then reversed, so that a fixed-base reader gets the single support.
+
+        Raises:
+            InputError: The folder of ``path`` does not exist.
+            UnknownNameError: ``root`` is not one of :data:`ROOTS`.
+        """
         write_urdf(self, path, root)

@@ -1,8 +1,7 @@
-"""A model rooted at the torso or at a sole: its links in topological order (read by the symbolic
-layers and the URDF writer).
+"""A model rooted at the torso or at a sole: :class:`Tree`, its links in topological order.
 
-Rooting at a sole reverses the joints between that sole and the torso (each reversed joint turns
-about the negated axis, so its angle keeps NAOqi's sign).
+Read by the symbolic kinematics and dynamics and by the URDF writer; rooting at a sole reverses the
+joints between that sole and the torso (each turns about its negated axis, keeping NAOqi's sign).
 """
 
 from __future__ import annotations
@@ -34,7 +33,14 @@ class Link:
 
 @dataclass(frozen=True)
 class Tree:
-    """A robot rooted at ``root``, links in topological order, frames on links."""
+    """A robot rooted at the torso or at a sole (built by :meth:`Robot.tree`).
+
+    Attributes:
+        root: ``"torso"``, ``"l_sole"`` or ``"r_sole"``; its frame is the root link's frame.
+        links: The links in topological order (each parent before its children), the root first.
+        frames: Every frame by name (the model's named frames, each joint's name, ``"torso"``):
+            (index of the link carrying it, its 4x4 pose in that link's frame).
+    """
 
     root: str
     links: tuple[Link, ...]
@@ -51,7 +57,19 @@ def body_link_name(body: str) -> str:
 
 
 def build_tree(robot: Robot, root: str) -> Tree:
-    """The mechanism of ``robot`` rooted at ``root`` (see the module docstring)."""
+    """The mechanism of a model rooted at the torso or at a sole (:meth:`Robot.tree` checks ``root``).
+
+    Rooted at a sole, the joints from the sole's ankle roll up to the hip yaw-pitch are reversed,
+    each turning about its negated axis; the bodies on that path are expressed in frames at the
+    reversed joints, and the torso body becomes the link ``torso_body``.
+
+    Args:
+        robot: The model.
+        root: ``"torso"``, ``"l_sole"`` or ``"r_sole"``.
+
+    Returns:
+        The rooted tree.
+    """
     idx = {j.name: i for i, j in enumerate(robot.joints)}
     parent = {j.name: (j.parent or "torso") for j in robot.joints}
     # N[b]: pose of body b's frame in the new tree expressed in its old frame (identity if unchanged).

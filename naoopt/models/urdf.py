@@ -1,9 +1,5 @@
-"""URDF in: read any NAO description file (the writer is :mod:`naoopt.models.urdf_writer`).
-
-Reading uses Pinocchio's URDF parser. Every joint that is not one of the 12 leg joints is turned
-into a fixed joint in the XML text before parsing (held at 0), so Pinocchio merges the head, the
-arms and every other body above the hips into the torso; this also sidesteps the ambiguity of
-NAO's official file, where links and joints share the names ``LAnklePitch`` and ``RAnklePitch``.
+"""URDF in: :func:`from_urdf` reads any NAO description file with Pinocchio's parser, every non-leg
+joint held at 0 and its bodies lumped into the torso (the writer is :mod:`naoopt.models.urdf_writer`).
 """
 
 from __future__ import annotations
@@ -25,6 +21,11 @@ __all__ = ["from_urdf", "urdf_string", "write_urdf"]
 def from_urdf(path: object, foot_height: float | None = None, armature: object = None) -> Robot:
     """Read a NAO description file (URDF) rooted at (or fixed to) its ``torso`` link.
 
+    Every joint that is not one of the 12 leg joints is made fixed in the XML text before Pinocchio
+    parses it, so that Pinocchio merges the head, the arms and every other body above the hips into
+    the torso (and NAO's own file, where links and joints share the names ``LAnklePitch`` and
+    ``RAnklePitch``, is read without ambiguity); mimic tags are dropped.
+
     Args:
         path: The URDF file. It must hold the 12 leg joints under their NAOqi names.
         foot_height: Sole below the ankle-roll axis (m), used only where the file has no
@@ -34,12 +35,16 @@ def from_urdf(path: object, foot_height: float | None = None, armature: object =
             ``armature`` attribute of a joint's ``<dynamics>`` (written by naoopt), else 0.
 
     Returns:
-        The legs as a :class:`Robot`; every other joint held at 0 and its bodies lumped into
-        the torso. Torque limits are the file's ``effort`` (``None`` where 0 or missing).
+        The legs as a :class:`Robot` named after the file's robot (else the file's stem); every
+            other joint held at 0 and its bodies lumped into the torso. Torque and speed limits are
+            the file's ``effort`` and ``velocity`` (``None`` where 0 or missing). Frames: the ankles,
+            the soles, and any other ``*_frame`` link fixed to a leg.
 
     Raises:
-        InputError: The file is missing or is not valid URDF.
-        ModelError: A leg joint, the torso or a sole cannot be found.
+        InputError: The file is missing or is not well-formed XML.
+        ModelError: A leg joint, the torso or a sole cannot be found, a leg joint is not revolute
+            or hangs from a body that is neither a leg joint's nor the torso's, or an
+            ``armature`` attribute is not a number.
     """
     import pinocchio as pin
 

@@ -1,8 +1,7 @@
 """URDF out: a model written as URDF text, rooted at the torso or at a sole.
 
-Reads only the model's rooted tree (:meth:`Robot.tree`) and its joints' limits, so that the
-model (:mod:`naoopt.models.robot`) can offer :meth:`Robot.to_urdf` without a circle through the
-reader (:mod:`naoopt.models.urdf`).
+It reads only the model's rooted tree and joint limits, so :meth:`Robot.to_urdf` needs no import
+of the reader (:mod:`naoopt.models.urdf`).
 """
 
 from __future__ import annotations
@@ -33,7 +32,7 @@ def _origin(parent: ET.Element, T: np.ndarray) -> None:
 
 
 def urdf_string(robot: Robot, root: str = "torso") -> str:
-    """The URDF text of ``robot`` rooted at ``root`` ("torso", "l_sole" or "r_sole").
+    """The URDF text of a model rooted at the torso or at a sole (no meshes).
 
     Rooted at a sole, the joints from that sole to the torso are reversed (each turns about its
     negated axis, so angles and torques keep NAOqi's signs and the joint names stay NAOqi's);
@@ -42,6 +41,17 @@ def urdf_string(robot: Robot, root: str = "torso") -> str:
     A joint's reflected rotor inertia (:attr:`Joint.armature`) is written as the attribute
     ``armature`` (kg m^2) of its ``<dynamics>`` element, an extension that URDF readers ignore
     (Pinocchio's parser among them: set ``model.armature`` from it) and :func:`~naoopt.models.from_urdf` reads.
+
+    Args:
+        robot: The model.
+        root: ``"torso"``, ``"l_sole"`` or ``"r_sole"``; a sole root names the robot
+            ``<name>_<root>``.
+
+    Returns:
+        The URDF document, ending with a newline.
+
+    Raises:
+        UnknownNameError: ``root`` is not one of :data:`~naoopt.models.ROOTS`.
     """
     tree = robot.tree(root)
     xml = ET.Element("robot", name=robot.name if root == "torso" else f"{robot.name}_{root}")
@@ -88,7 +98,17 @@ def urdf_string(robot: Robot, root: str = "torso") -> str:
 
 
 def write_urdf(robot: Robot, path: object, root: str = "torso") -> None:
-    """Write :func:`urdf_string` to ``path`` atomically (a temporary file, then renamed)."""
+    """Write a model as a URDF file, atomically (a temporary file beside it, then renamed).
+
+    Args:
+        robot: The model.
+        path: The file to write (str or path-like); its folder must exist.
+        root: ``"torso"``, ``"l_sole"`` or ``"r_sole"``, as for :func:`urdf_string`.
+
+    Raises:
+        InputError: The folder of ``path`` does not exist.
+        UnknownNameError: ``root`` is not one of :data:`~naoopt.models.ROOTS`.
+    """
     text = urdf_string(robot, root)
     target = Path(os.fspath(path))  # type: ignore[arg-type]
     if not target.parent.is_dir():

@@ -1,32 +1,7 @@
 """What a rollout measured, against its plan: the figures ``summary.json -> simulation -> <gait>`` holds.
 
-Every figure covers the gait from its start up to the fall (or the end of the run):
-
-- ``walked``: the robot did not fall in ``cycles`` cycles and its torso ended within one step
-  length (half the plan's stride) of where the plan puts it; ``verdict``: ``"walked"``, ``"fell"``
-  or ``"drifted"`` (stayed up, but off the plan); ``t_fall`` (gait time, s, or None) and
-  ``fall_reason``; ``steps_completed`` before the fall or the end.
-- ``cop_error_rms``, ``cop_error_max``, ``cop_error_p95`` (m): the centre of pressure of MuJoCo's
-  sole contact forces against the planned ZMP, both in the stance sole's frame (the actual stance
-  sole's position and heading, so that drift does not count as CoP error), where the floor
-  carries at least half the weight; ``cop_margin_min``, ``cop_margin_p05`` (m): the measured
-  CoP's distance inside the convex hull of the loaded soles (negative: on an edge or a corner,
-  the foot tipping).
-- ``double_support``: per-foot figures over the plan's double support (both soles loaded): each
-  sole's own CoP margin inside its sole (min), the stance sole's measured share of the load
-  against the planned ZMP's share (RMS difference), the vertical forces' means.
-- ``tracking_rms`` (rad): RMS over time and joints of the planned angle (the continuous plan, not
-  the held command) minus the simulated one; ``tracking_max``; ``tracking_by_joint`` (RMS and max).
-- ``torque_vs_plan``: the motors' torques against the planned ones (Eq. 25) in single support,
-  RMS by motor (the hip yaw-pitch motor against the sum of both joints'); ``saturated_fraction``
-  (records with a motor at its limit), ``peak_torque`` and ``effort`` by motor.
-- ``drift`` (m, ``{"x", "y"}``): the torso's horizontal position against the plan at the end (or
-  the fall), ``drift_distance`` its norm; ``yaw`` (rad): the torso's heading then (planned: 0);
-  ``distance``, ``planned_distance`` (m, x); ``slip_max`` (m): a stance sole's largest horizontal
-  displacement over a step.
-- ``tilt_max`` (rad); ``peak_speed_ratio``, ``peak_speed_joint``: the fastest simulated joint
-  speed over its limit (the simulated motors have no torque-speed curve: they give torque at any
-  speed); ``fz_error_rms`` (N: the total vertical force against the plan's); ``real_time_factor``.
+:func:`measure` computes them over the gait from its start up to the fall (or the end of the run);
+:func:`drift_limit` is how far off the plan a robot that stayed up may end and still have walked.
 """
 
 from __future__ import annotations
@@ -45,8 +20,14 @@ LOADED = 0.01
 
 
 def drift_limit(plan: Plan) -> float:
-    """The drift (m) beyond which a robot that stayed up has not walked the plan: one step length
-    (a held pose, whose stride is 0: 5 cm)."""
+    """The drift beyond which a robot that stayed up has not walked the plan: one step length.
+
+    Args:
+        plan: The plan replayed.
+
+    Returns:
+        Half the plan's stride (m); 0.05 m for a held pose, whose stride is 0.
+    """
     return plan.stride / 2 if plan.stride > 0 else 0.05
 
 
@@ -74,7 +55,23 @@ def _stats(x: np.ndarray) -> tuple[float | None, float | None, float | None]:
 
 
 def measure(r: Rollout) -> dict[str, object]:
-    """The figures of a rollout (see the module's docstring), JSON-ready."""
+    """The figures of a rollout, JSON-ready, over the gait from t = 0 to the fall or the end.
+
+    Args:
+        r: The rollout.
+
+    Returns:
+        The figures by name (SI units; None where there is nothing to measure): the verdict
+        (``walked``, ``verdict``: ``"walked"``, ``"fell"`` or ``"drifted"``, ``t_fall``,
+        ``fall_reason``, ``steps_completed``), the CoP against the planned ZMP in the stance sole's
+        frame and its margins (``cop_error_*``, ``cop_margin_*``, ``double_support``), the joint
+        tracking (``tracking_*``), the motors' torques (``torque_vs_plan``,
+        ``saturated_fraction``, ``peak_torque``, ``effort``), the torso's drift, heading and
+        distance (``drift``, ``drift_distance``, ``drift_limit``, ``yaw``, ``distance``,
+        ``planned_distance``), ``slip_max``, ``tilt_max``, ``peak_speed_ratio``,
+        ``peak_speed_joint``, ``fz_error_rms``, and ``simulated_time``, ``wall_time`` and
+        ``real_time_factor``. Each is described on the documentation's Simulation page.
+    """
     plan, robot, dt = r.plan, r.sim.robot, r.settings.timestep
     end = len(r.t) if r.fall_index is None else r.fall_index + 1
     run = (r.t >= 0) & (np.arange(len(r.t)) < end)

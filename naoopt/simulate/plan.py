@@ -1,10 +1,7 @@
 """A planned gait as the simulation reads it: one cycle of a results CSV, repeated.
 
-The CSV (``results/<problem>/<gait>.csv``, written by :mod:`naoopt.results.report`) holds one
-cycle of two steps at uniformly spaced samples. Repeated, the joint motion is periodic and the
-world positions advance by the cycle's stride in x. Between samples the joint angles are cubic
-Hermite interpolants of the sampled angles and velocities (C1), the torques, ZMP and vertical
-reaction are linear; the support and phase are those of the last sample.
+:class:`Plan` holds the cycle's samples and gives the plan at any time (:meth:`Plan.at`);
+:func:`load_plan` and :func:`from_columns` read it from a gait CSV or its columns.
 """
 
 from __future__ import annotations
@@ -23,16 +20,27 @@ _KEYS = ("q", "qd", "qdd", "tau")
 
 @dataclass(frozen=True, eq=False)
 class Plan:
-    """One cycle of a planned gait (arrays over the samples; SI units; world frame as in the CSV).
+    """One cycle of a planned gait (arrays over the n samples; SI units; world frame as in the CSV).
+
+    The cycle is two steps; repeated, the joint motion is periodic and the world positions advance
+    by ``stride`` in x per cycle. Joint arrays are n x 12, in NAOqi joint order
+    (:data:`~naoopt.models.JOINT_NAMES`).
 
     Attributes:
         name: The gait's name (the CSV's stem: ``baseline``, ``optimised``, ...).
-        t: Sample times (s), uniformly spaced from 0; the cycle is ``cycle_time`` long.
-        q, qd, qdd, tau: Joint angles, velocities, accelerations and planned torques (n x 12).
-        zmp: The planned ZMP in the stance sole frame (n x 2, m); ``fz`` the vertical reaction (N).
-        stance: 0 where the right sole stands (step 0), 1 the left (step 1).
-        double: True in double support.
-        torso, l_sole, r_sole: World positions (n x 3, m) of the torso frame origin and the soles.
+        t: Sample times (n, s), uniformly spaced from 0.
+        cycle_time: The cycle's duration (s): one sample period past the last sample.
+        q: Planned joint angles (n x 12, rad).
+        qd: Planned joint velocities (n x 12, rad/s).
+        qdd: Planned joint accelerations (n x 12, rad/s^2).
+        tau: Planned joint torques (n x 12, N m), the CSV's ``tau_<joint>`` columns.
+        zmp: The planned ZMP in the stance sole frame (n x 2, m).
+        fz: The planned vertical ground reaction (n, N).
+        stance: 0 where the right sole stands (step 0), 1 the left (step 1) (n, integers).
+        double: True in double support (n, booleans).
+        torso: World position of the torso frame origin (n x 3, m).
+        l_sole: World position of the left sole frame (n x 3, m).
+        r_sole: World position of the right sole frame (n x 3, m).
         stride: How far (m, x) the world positions advance per cycle.
         info: Free-form figures of where the plan comes from (e.g. its ZMP margin).
     """
@@ -69,14 +77,41 @@ class Plan:
         return cycle, i, s, dt * np.ones_like(s)
 
     def lin(self, values: np.ndarray, t: object) -> np.ndarray:
-        """Any per-sample array of the plan (n x ...) interpolated linearly at times ``t``, periodically."""
+        """Any per-sample array of the plan interpolated linearly at times ``t``, periodically.
+
+        Between the last sample and the end of the cycle it goes to the first sample's value (the
+        next cycle's); nothing is shifted by the stride (for joint-space and per-sample figures).
+
+        Args:
+            values: An array over the plan's samples (n x ...), e.g. :attr:`tau` or a feed-forward.
+            t: Times (s from the start of the first cycle): a number or an array of any shape.
+
+        Returns:
+            The values at ``t``, shape ``t.shape + values.shape[1:]``.
+        """
         _, i, s, _ = self._where(np.asarray(t, dtype=float))
         j = (i + 1) % len(self.t)
         w = s.reshape(s.shape + (1,) * (values.ndim - 1))
         return (1 - w) * values[i] + w * values[j]
 
     def at(self, t: object) -> dict[str, np.ndarray]:
-        """The plan at times ``t`` (s from the start of the first cycle; any shape -> leading axes)."""
+        """The plan at times ``t``, the cycle repeated (before 0 and after the first cycle too).
+
+        Between samples the joint angles are the cubic Hermite interpolant of the sampled angles
+        and velocities (C1) and the velocities its derivative; the torques, ZMP, vertical reaction
+        and world positions are linear; the support and phase are those of the last sample at or
+        before ``t``. The world positions advance by :attr:`stride` (x) per cycle.
+
+        Args:
+            t: Times (s from the start of the first cycle): a number or an array of any shape,
+                which becomes the leading axes of every value.
+
+        Returns:
+            The plan at ``t`` by name: ``q`` (rad) and ``qd`` (rad/s), ``t.shape + (12,)``;
+            ``tau`` (N m, ``t.shape + (12,)``); ``zmp`` (m, stance sole frame, ``t.shape + (2,)``);
+            ``fz`` (N, ``t.shape``); ``stance`` (0 right, 1 left) and ``double`` (``t.shape``);
+            ``torso``, ``l_sole``, ``r_sole`` (m, world, ``t.shape + (3,)``).
+        """
         cycle, i, s, dt = self._where(np.asarray(t, dtype=float))
         j = (i + 1) % len(self.t)  # the sample after the last is the next cycle's first
         s_, dt_ = s[..., None], dt[..., None]
@@ -113,7 +148,19 @@ class Plan:
 
 
 def load_plan(path: object) -> Plan:
-    """Read a gait CSV of a results folder (see :mod:`naoopt.results.report`)."""
+    """Read a gait CSV of a results folder.
+
+    Args:
+        path: A gait CSV written by ``naoopt optimise`` (``results/<problem>/<gait>.csv``, see
+            :mod:`naoopt.results.report`); its stem names the plan.
+
+    Returns:
+        The plan: one cycle of the gait (see :func:`from_columns`).
+
+    Raises:
+        InputError: The file does not exist, or its table is not a gait's (see
+            :func:`from_columns`).
+    """
     p = Path(str(path))
     if not p.is_file():
         raise InputError("gait", "an existing gait CSV of a results folder", str(p))
@@ -124,8 +171,27 @@ def load_plan(path: object) -> Plan:
 
 
 def from_columns(name: str, columns: dict[str, list[object]], source: str = "") -> Plan:
-    """A plan from the columns of a gait CSV (:func:`naoopt.results.report.columns` gives them
-    for an :class:`~naoopt.gait.Analysis`); ``source`` names it in errors."""
+    """A plan from the columns of a gait CSV.
+
+    Args:
+        name: The plan's name (e.g. the CSV's stem).
+        columns: The gait table by column name (:func:`naoopt.results.report.columns` gives them
+            for an :class:`~naoopt.gait.Analysis`): ``t``, ``support`` (``r_sole`` or ``l_sole``),
+            ``phase`` (``double`` in double support), ``zmp_x``, ``zmp_y``, ``fz``, ``q_<joint>``,
+            ``qd_<joint>``, ``qdd_<joint>``, ``tau_<joint>`` for the 12 joints and ``torso_<c>``,
+            ``l_sole_<c>``, ``r_sole_<c>`` for ``c`` in x, y, z; cells are numbers or their text.
+        source: Names the table in errors (e.g. its file); default ``name``.
+
+    Returns:
+        The plan. Its ``cycle_time`` is one sample period past the last sample; its ``stride``
+        twice the x distance from the right sole at t = 0 to the left sole where the left foot's
+        stance begins.
+
+    Raises:
+        InputError: A column is missing, a numeric cell is not a number, the table has fewer than
+            8 uniformly spaced samples from t = 0, or its support is not ``r_sole`` in step 0 and
+            ``l_sole`` in step 1 (the error names ``gait``).
+    """
     need = ["t", "support", "phase", "zmp_x", "zmp_y", "fz"] + [f"{k}_{j}" for k in _KEYS for j in JOINT_NAMES]
     need += [f"{b}_{c}" for b in ("torso", "l_sole", "r_sole") for c in "xyz"]
     missing = [c for c in need if c not in columns]

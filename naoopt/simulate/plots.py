@@ -1,13 +1,5 @@
-"""The figures of a replay, written to ``results/<problem>/sim_<gait>/``.
-
-- ``tracking.png``: every joint's planned angle against the simulated one;
-- ``cop.png``: the measured CoP against the planned ZMP in the stance sole frame (x, y over
-  time), and both in the world over the simulated footprints;
-- ``torso.png``: the torso's position against its plan, its tilt, the soles' vertical forces;
-- ``torques.png``: the motors' torques against the planned (feed-forward) ones and the limits.
-
-The fall, if any, is a red line; grey bands are the plan's double support.
-"""
+"""The figures of a replay, written to ``results/<problem>/sim_<gait>/`` by :func:`plot_rollout`:
+``tracking.png``, ``cop.png``, ``torso.png`` and ``torques.png``."""
 
 from __future__ import annotations
 
@@ -35,7 +27,22 @@ def _marks(ax: object, r: Rollout) -> None:
 
 
 def plot_rollout(r: Rollout, folder: Path, title: str) -> list[str]:
-    """Write the figures of ``r`` into ``folder``; returns the file names."""
+    """Write the figures of ``r`` into ``folder``.
+
+    ``tracking.png``: every joint's planned angle against the simulated one; ``cop.png``: the
+    measured CoP against the planned ZMP in the stance sole frame, and both in the world over the
+    simulated footprints; ``torso.png``: the torso against its plan, its tilt, the soles' vertical
+    forces; ``torques.png``: the motors' torques against the planned ones and the limits. The fall,
+    if any, is a red line; grey bands are the plan's double support.
+
+    Args:
+        r: The rollout.
+        folder: An existing folder (the gait's ``sim_<gait>/``, or its temporary stand-in).
+        title: The figures' title.
+
+    Returns:
+        The names of the files written.
+    """
     import matplotlib
 
     matplotlib.use("Agg")

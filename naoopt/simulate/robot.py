@@ -1,26 +1,9 @@
 """The simulated robot: a MuJoCo model built from a naoopt :class:`~naoopt.models.Robot`, checked
 against it before it is used.
 
-Built from the URDF that naoopt writes (no meshes: the bodies' masses and inertias are the
-model's own), with MuJoCo's static-body fusion off so that the torso stays a body of its own,
-and a free joint on the torso. Added to it:
-
-- the floor (a plane at z = 0) and one box per sole, its bottom face the sole plane and its
-  outline the problem's support polygon: the only geometry that may touch the floor in a walk;
-- massless collision shapes on the torso, thighs and tibias (boxes), the head (a sphere) and the
-  arms (capsules, stretched forward as the model lumps them), so that a fall touches the floor;
-- the motors' reflected rotor inertia as joint armature (MuJoCo ignores URDF's ``<dynamics
-  armature>``); links that carry no mass at all (the paper's model) get 1e-12 kg and
-  1e-14 kg m^2, because MuJoCo refuses massless moving bodies;
-- NAO's hip yaw-pitch coupling: one motor drives both hip yaw-pitch joints, so there is one
-  actuator (on LHipYawPitch) and an equality constraint RHipYawPitch = LHipYawPitch;
-- one affine actuator per motor (11), force limited to the joint's effort (see
-  :mod:`naoopt.simulate.servo`).
-
-:func:`check` compares the compiled model with the naoopt model it was built from (total mass,
-CoM, armature, joint ranges, effort limits, sole placements by MuJoCo's forward kinematics and
-joint torques by MuJoCo's inverse dynamics against :func:`naoopt.dynamics.inverse` with the
-torso fixed) and raises :class:`~naoopt.errors.ModelError` when they differ by more than 1e-9.
+:func:`build` adds the floor, the sole boxes, collision shapes, the motors' armature, the hip
+yaw-pitch coupling and one actuator a motor to the URDF naoopt writes; :func:`check` compares the
+compiled model with the naoopt model.
 """
 
 from __future__ import annotations
@@ -58,15 +41,18 @@ class SimRobot:
     Attributes:
         model: The compiled model (a template: :func:`naoopt.simulate.run.rollout` copies it).
         robot: The naoopt model it equals (with the armature simulated).
-        joints: The 12 joints' ids.
-        qpos, dof: The 12 joints' addresses in ``qpos`` and ``qvel`` (:data:`JOINT_NAMES` order).
+        joints: The 12 joints' ids (:data:`JOINT_NAMES` order).
+        qpos: The 12 joints' addresses in MuJoCo's ``qpos`` (:data:`JOINT_NAMES` order).
+        dof: The 12 joints' addresses in MuJoCo's ``qvel`` (:data:`JOINT_NAMES` order).
         actuated: Indices (into :data:`JOINT_NAMES`) of the 11 motors' joints (RHipYawPitch follows
             LHipYawPitch).
         soles: Geom ids of the left and the right sole box.
         sole_bodies: Body ids of ``l_sole`` and ``r_sole``.
         torso: Body id of the torso (the free base).
         floor: Geom id of the floor.
-        check: The build-time check's figures (largest differences).
+        check: The build-time check's figures: the largest differences by name (see :func:`check`).
+        torso_quat: The upright torso's orientation in the simulation's frame, a quaternion
+            (w, x, y, z): the identity on flat ground, tilted on a slope (:func:`on_ground`).
     """
 
     model: mujoco.MjModel
@@ -225,7 +211,16 @@ def build(robot: Robot, settings: SimSettings | None = None, polygon: SupportPol
     Args:
         robot: The naoopt model.
         settings: Friction, time step and armature (:class:`SimSettings`; defaults if None).
-        polygon: The sole outline around the ankle (the problem's support polygon).
+        polygon: The sole outline around the ankle (m; the problem's support polygon; default
+            :class:`~naoopt.gait.SupportPolygon`'s): the sole boxes' outline.
+
+    Returns:
+        The simulated robot, on flat ground (:func:`on_ground` puts it on the problem's ground).
+
+    Raises:
+        ModelError: A joint that moves no mass has no armature either (the paper's model without
+            ``armature``), a joint has no torque limit, MuJoCo refuses the model, or the compiled
+            model differs from ``robot`` (:func:`check`).
     """
     s = settings or SimSettings()
     return _build(simulated_robot(robot, s.armature), polygon or SupportPolygon(), s.friction, s.timestep)
@@ -242,12 +237,27 @@ def place(sim: SimRobot, data: mujoco.MjData, q: np.ndarray, torso: np.ndarray) 
 def check(sim: SimRobot, robot: Robot, states: int = 20, seed: int = 0) -> dict[str, float]:
     """Compare the compiled model with ``robot``; raise :class:`ModelError` naming what differs.
 
-    Checked: total mass, the CoM (MuJoCo's against :func:`naoopt.dynamics.com`), armature, joint
-    ranges, effort limits of the actuators, the soles'
-    placements in the torso frame (MuJoCo's forward kinematics against
-    :func:`naoopt.kinematics.forward`) and the joint torques of MuJoCo's inverse dynamics with the
-    torso held (free base at rest, constraints off) against :func:`naoopt.dynamics.inverse` with
-    ``support=None``, at ``states`` seeded random states. Returns the largest differences.
+    Checked: total mass, armature, joint ranges, the actuators' effort limits, and at ``states``
+    random states the CoM (MuJoCo's against :func:`naoopt.dynamics.com`), the soles' placements in
+    the torso frame (MuJoCo's forward kinematics against :func:`naoopt.kinematics.forward`) and
+    the joint torques of MuJoCo's inverse dynamics with the torso held (free base at rest,
+    constraints and contacts off) against :func:`naoopt.dynamics.inverse` with ``support=None``.
+
+    Args:
+        sim: The compiled model and its ids.
+        robot: The naoopt model it should equal (with the armature simulated).
+        states: How many random states: angles uniform within the joint ranges, velocities
+            within +-3 rad/s, accelerations within +-30 rad/s^2.
+        seed: Seed of the random states.
+
+    Returns:
+        The largest differences by name: ``total_mass`` (relative), ``armature`` (kg m^2),
+        ``joint_range`` (rad), ``effort`` (N m), ``inverse_dynamics`` (relative to the larger of
+        1 N m and the largest torque), ``sole_placement`` (m, and rotation matrix entries) and
+        ``com`` (m).
+
+    Raises:
+        ModelError: A difference exceeds :data:`CHECK_TOL`.
     """
     m = sim.model
     hold = m.opt.disableflags

@@ -1,18 +1,8 @@
 """The rollout: a planned gait replayed on the simulated robot, recorded at every physics step.
 
-Start (``start = "orbit"``, the default): the robot is placed in the plan's state at t = 0 (its
-joint angles and velocities, the torso upright at its planned position, both soles on the floor
-in the committed gaits' double support), with the torso velocity that keeps the stance sole at
-rest, so that the periodic gait starts on its own orbit instead of from a standstill it was never
-planned for (the published splines' velocities kink at every support change: the torso velocity
-is the one just after t = 0). ``start = "rest"``: the first pose is held at rest (position servos,
-no feed-forward) for ``settle`` seconds, then the gait starts with the velocity jump that implies.
-
-A fall is the first time a part other than a sole touches the floor, the torso tilts more than
-45 degrees (:data:`FALL_TILT`) from upright, or NAOqi's torso frame is below 0.20 m (the hip
-midpoint below :data:`FALL_HIP_HEIGHT`, 85 mm lower, the criterion applied to every model: the
-paper's torso frame is the hip midpoint); the rollout goes on for :data:`AFTER_FALL` seconds after
-it (for the figures and the video), then stops.
+:func:`rollout` starts the gait on its orbit or from rest and stops :data:`AFTER_FALL` seconds
+after a fall: a part other than a sole on the floor, the torso tilted beyond :data:`FALL_TILT`, or
+the hip midpoint below :data:`FALL_HIP_HEIGHT`.
 """
 
 from __future__ import annotations
@@ -41,22 +31,35 @@ AFTER_FALL = 0.5
 @dataclass(frozen=True, eq=False)
 class Rollout:
     """What a replay recorded, one row per physics step (the state at the start of the step and the
-    forces MuJoCo computed for it). Times are gait times (s; negative while settling at rest).
+    forces MuJoCo computed for it).
+
+    Times are gait times (s; negative while settling at rest). Positions are in the simulation's
+    frame: the world on flat ground, the ground frame on a slope (floor at z = 0). Motor arrays
+    are in the order of ``sim.actuated``.
 
     Attributes:
-        t: Gait time of each record.
-        qpos, qvel: MuJoCo's full state.
-        q, qd: The 12 joint angles and velocities.
-        ctrl: The held actuator commands (11).
-        force: The actuators' torques (11, N m), after the effort clip.
-        cop: The centre of pressure of the soles' contacts on the floor (x, y world, m; NaN unloaded).
+        plan: The plan replayed.
+        sim: The simulated robot it was replayed on.
+        settings: The settings of the replay.
+        t: Gait time of each record (n, s).
+        qpos: MuJoCo's positions (n x nq): the torso's position and quaternion, then the joints.
+        qvel: MuJoCo's velocities (n x nv): the torso's linear and angular velocity, then the joints.
+        q: The 12 joint angles (n x 12, rad, NAOqi joint order).
+        qd: The 12 joint velocities (n x 12, rad/s).
+        ctrl: The held actuator commands ``u`` (n x 11).
+        force: The actuators' torques (n x 11, N m), after the effort clip.
+        cop: The centre of pressure of the soles' contacts on the floor (n x 2: x, y, m; NaN unloaded).
         fz: Vertical contact force on each sole (n x 2: left, right; N).
-        cop_feet: Each sole's own centre of pressure (n x 2 x 2: left, right; x, y world; NaN unloaded).
-        other_contact: True where a part other than a sole touches the floor.
-        torso: Torso frame origin (world, m); ``tilt`` its angle from upright (rad), ``yaw`` its heading.
-        soles: Sole frame origins (n x 2 x 3: left, right); ``sole_yaw`` their headings (n x 2).
-        fall_index: The record of the fall, or None. ``fall_reason`` says which test fired.
-        wall_time: Seconds the rollout took.
+        cop_feet: Each sole's own centre of pressure (n x 2 x 2: left, right; x, y, m; NaN unloaded).
+        other_contact: True where a part other than a sole touches the floor (n).
+        torso: Torso frame origin (n x 3, m).
+        tilt: The torso's angle from upright (n, rad).
+        yaw: The torso's heading (n, rad).
+        soles: Sole frame origins (n x 2 x 3: left, right; m).
+        sole_yaw: The soles' headings (n x 2: left, right; rad).
+        fall_index: The record of the fall, or None.
+        fall_reason: Which fall tests fired (``"; "`` between them), or None.
+        wall_time: Seconds the stepping loop took (wall time).
     """
 
     plan: Plan
@@ -136,7 +139,24 @@ def _contacts(sim: SimRobot, model: mujoco.MjModel, data: mujoco.MjData, f6: np.
 
 
 def rollout(sim: SimRobot, plan: Plan, settings: SimSettings) -> Rollout:
-    """Replay ``plan`` for ``settings.cycles`` cycles (see the module's docstring)."""
+    """Replay ``plan`` for ``settings.cycles`` cycles on a copy of ``sim``'s model.
+
+    With ``start = "orbit"`` the robot starts in the plan's state at t = 0 (:func:`initial_state`:
+    joint angles and velocities, the torso upright at its planned position with the velocity that
+    keeps the stance sole at rest); with ``"rest"`` the first pose is held under position servos
+    for ``settle`` seconds, then the gait starts. The servo commands are computed every
+    ``command_period`` and held; the record goes on :data:`AFTER_FALL` seconds after a fall.
+
+    Args:
+        sim: The simulated robot (built with these settings' friction, time step and armature:
+            the copy only takes the servo gains and the passive damping).
+        plan: The gait, repeated cycle after cycle.
+        settings: How it is replayed (control, gains, command period, cycles, start, ...).
+
+    Returns:
+        What the replay recorded, at every physics step from the start (t = -``settle`` from rest,
+        else 0) to the end of the last cycle, or :data:`AFTER_FALL` s after the fall.
+    """
     model = copy.copy(sim.model)
     configure(model, settings, sim.dof)
     data = mujoco.MjData(model)

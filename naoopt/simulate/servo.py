@@ -1,41 +1,9 @@
 """NAO's joint servos as MuJoCo actuators, and the commands the device loop sends them.
 
-Each of the 11 motors is an affine actuator whose torque MuJoCo computes at every physics step
-from the joint's angle ``q`` and velocity ``qd`` and the held command ``u``::
-
-    tau = clip(u - kp q - kd qd, -effort, effort),   u = kp q_ref + kd qd_ref + tau_ff
-
-i.e. ``tau = clip(kp (q_ref - q) + kd (qd_ref - qd) + tau_ff)``: a PD servo with damping on the
-velocity error plus a feed-forward torque, sharing one torque limit (the joint's effort).
-MuJoCo's ``implicitfast`` integrator treats the servo's damping implicitly. The command is
-computed every ``command_period`` (NAO's device loop: 10 ms) and held in between; the PD acts
-at every physics step, as a motor board's loop does. Optional passive joint damping
-(``damping``) acts on the absolute joint velocity.
-
-- ``position``: ``tau_ff = 0``.
-- ``feedforward``: ``tau_ff`` = naoopt's inverse-dynamics torques of the planned motion (the
-  CSV's ``tau``: single support on the stance foot). In double support, where those load the
-  stance foot with the whole weight, by default (``double_support = "blend"``) the load is shared
-  as the planned ZMP shares it: ``alpha tau_stance + (1 - alpha) tau_other``, ``tau_other`` the
-  single-support torques of the same motion on the other sole (both soles rest in double
-  support) and ``alpha`` the ZMP's position along the line from the other sole to the stance
-  sole, clipped to [0, 1] (a convex combination of two consistent solutions is consistent).
-  ``"stance"`` feeds the CSV's torques as they are. With ``kp = kd = 0`` this is the paper's
-  control study: the planned torques executed open loop.
-- ``torque``: computed torque, the paper's torque control: ``tau_ff`` = naoopt's inverse
-  dynamics at the measured joint state and the planned accelerations (shared in double support
-  by the same ``alpha``), plus the PD on the tracking error.
-
-With ``torque_speed`` the motors also follow a DC motor's torque-speed line: at joint speed
-``w`` the torque stays within ``[-stall (1 + w / w0), stall (1 - w / w0)]`` (and the effort
-limit), ``w0`` the joint's velocity limit (NAO's are its motors' no-load speeds through their
-gears, 4.16 and 6.40 rad/s) and ``stall`` the output stall torque (:data:`STALL_TORQUE`): a motor
-gives no torque at the limit speed in the direction of motion, and above it only brakes. Off by
-default.
-
-The hip yaw-pitch motor drives both hip yaw-pitch joints (an equality constraint keeps them
-equal): its servo acts on LHipYawPitch's angle, and its feed-forward is the sum of both joints'
-(the load of the shared coordinate).
+Each of the 11 motors is a PD servo plus a feed-forward torque under one torque limit,
+``tau = clip(kp (q_ref - q) + kd (qd_ref - qd) + tau_ff, -effort, effort)``: the command
+``u = kp q_ref + kd qd_ref + tau_ff`` is held for ``command_period`` while the PD acts at every
+physics step. :class:`Commander` computes the commands of each control mode.
 """
 
 from __future__ import annotations
@@ -99,7 +67,11 @@ def share(plan: Plan) -> np.ndarray:
 
 
 def feedforward(plan: Plan, robot: Robot, double_support: str = "blend") -> np.ndarray:
-    """The feed-forward torques (n x 12) at the plan's samples (see the module's docstring)."""
+    """The feed-forward torques (n x 12, N m) at the plan's samples.
+
+    The plan's torques; in double support with ``double_support = "blend"``, ``alpha`` (:func:`share`)
+    of them plus ``1 - alpha`` of the same motion's single-support torques on the other sole.
+    """
     tau = plan.tau.copy()
     if double_support == "stance" or not np.any(plan.double):
         return tau

@@ -105,7 +105,11 @@ class SimSettings:
         return round(self.command_period / self.timestep)
 
     def as_dict(self) -> dict[str, object]:
-        """Every field, for ``summary.json``."""
+        """Every field, for ``summary.json``.
+
+        Returns:
+            The fields by name (SI units, as the attributes).
+        """
         return asdict(self)
 
 
@@ -125,8 +129,27 @@ def _coerce(value: object, default: object) -> object:
 
 
 def resolve(table: dict[str, object], options: dict[str, object], path: Path | None = None) -> SimSettings:
-    """The settings of a problem file's ``[simulate]`` table, then ``options`` (the command line's,
-    ``None`` = not given) on top. Errors name ``simulate.<key>`` (with the file) or ``--<key>``."""
+    """The settings of a problem file's ``[simulate]`` table, with the command line's options on top.
+
+    Integers given where a float is expected are taken as floats (TOML and argparse give either),
+    and an ``armature`` that reads as a number is one.
+
+    Args:
+        table: The problem file's ``[simulate]`` table (field name -> value, as TOML gives it).
+        options: The command line's settings by field name; ``None``: not given (the table's
+            value, else the default, stands).
+        path: The problem file, named in errors about the table.
+
+    Returns:
+        The checked settings: the defaults, the table's values over them, the options given over
+        those.
+
+    Raises:
+        ProblemFileError: A key of the table is not a field of :class:`SimSettings`, or the
+            table's settings are invalid; the error names ``simulate.<key>`` and the file.
+        InputError: An option is not a field of :class:`SimSettings` (named ``options``), or the
+            settings with the options are invalid (named as the option, ``--<key>``).
+    """
     defaults = SimSettings()
     values = asdict(defaults)
     for key, value in table.items():

@@ -1,14 +1,7 @@
 """Reference tasks for choosing servo gains, independent of the gaits under test.
 
-- :func:`hold`: a pose held still (the static torques and ZMP of that pose on its stance foot);
-- :func:`slow_gait`: a slow, quasi-static walk (2 s steps, 3 cm long, 2 cm foot lift, hips
-  0.23 m above the ground as fielded NAO walks keep them): in each step's first 0.8 s (double
-  support) the hips move with a minimum-jerk profile from over the previous stance ankle to over
-  the new one (:data:`SLOW_SWAY` of the half foot separation), then stay there while the other
-  foot swings. Its ZMP stays well inside the support polygon (its figures are checked by the
-  analysis like every gait's).
-
-Both come out as :class:`~naoopt.simulate.plan.Plan` objects, like the gaits of a results folder.
+:func:`slow_gait` (a slow, quasi-static walk) and :func:`hold` (a pose of a plan held still) come
+out as :class:`~naoopt.simulate.plan.Plan` objects, like the gaits of a results folder.
 """
 
 from __future__ import annotations
@@ -60,7 +53,15 @@ def _hips(gait: GaitParameters):  # noqa: ANN202 - a casadi expression builder
 
 @cache
 def slow_gait(robot: Robot, polygon: SupportPolygon | None = None, samples: int = 800) -> Plan:
-    """The slow quasi-static walk on ``robot`` (see the module's docstring)."""
+    """The slow quasi-static walk on ``robot``: :data:`SLOW_GAIT` with the hips at
+    :data:`SLOW_HIP_HEIGHT`.
+
+    In each step's double support (its first 0.8 s) the hips move with a minimum-jerk profile
+    from over the previous stance ankle to over the new one (shifted sideways by :data:`SLOW_SWAY`
+    of the half foot separation), then stay there while the other foot swings. The gait is
+    checked by :func:`naoopt.gait.analyse` like every gait; its ``info`` holds its smallest ZMP
+    margin (``min_zmp_margin``, m) and ``peak_speed_ratio``.
+    """
     problem = Problem("slow_gait", Path("slow_gait"), robot.name, samples, 0.05, SLOW_GAIT, polygon or SupportPolygon())
     a = analyse(problem, robot, hips=(_hips(SLOW_GAIT), np.zeros(0)))
     plan = from_columns("slow_gait", columns(a))

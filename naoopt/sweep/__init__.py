@@ -1,13 +1,6 @@
 """The sweep stage: a family of problems (a grid or a list of points over any problem keys), each
 point optimised as a task on a Dask cluster, resumable by the hash of its problem, with a table
-(``sweep.csv``) and plots.
-
-Modules, in the order data flows: :mod:`~naoopt.sweep.keys` (a point's hash, name and problem file),
-:mod:`~naoopt.sweep.derived` (derived keys) and :mod:`~naoopt.sweep.axes` (keys and values) ->
-:mod:`~naoopt.sweep.spec` (sweep files) ->
-:mod:`~naoopt.sweep.table` (the state on disk, ``sweep.csv``) -> :mod:`~naoopt.sweep.plots`;
-:mod:`~naoopt.sweep.tasks` (what the workers run) and :mod:`~naoopt.sweep.cluster` (the cluster)
--> :mod:`~naoopt.sweep.run` (``naoopt sweep``).
+(``sweep.csv``) and plots (``naoopt sweep``).
 """
 
 from __future__ import annotations

@@ -24,7 +24,19 @@ PER_JOINT = ("weights", "torque_limits", "velocity_limits")
 
 
 class SweepFileError(InputError):
-    """A sweep file is missing or malformed; ``argument`` is the key (e.g. ``grid.gait.step_length``)."""
+    """A sweep file is missing or malformed; ``argument`` is the key (e.g. ``grid.gait.step_length``).
+
+    The message is ``<path>: <key>: expected <expected>, got <got>``.
+
+    Args:
+        path: The sweep file.
+        key: The sweep file's key at fault, e.g. ``grid.gait.step_length`` or ``points[2].name``.
+        expected: What was expected there, in words.
+        got: What was found (None: not said).
+
+    Attributes:
+        path: The sweep file, as a string.
+    """
 
     def __init__(self, path: object, key: str, expected: str, got: object = None) -> None:
         self.path = str(path)

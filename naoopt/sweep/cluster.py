@@ -1,10 +1,7 @@
 """The Dask cluster a sweep runs on: a ``LocalCluster`` started for it, or an existing scheduler.
 
-The local cluster has worker processes of one thread each (IPOPT and CasADi are single-threaded),
-binds every server to 127.0.0.1 and starts no dashboard; it is stopped when the sweep ends. Its
-workers import naoopt from where the client imported it (the client's folder is put first on
-their ``PYTHONPATH``). Workers of an existing cluster must have naoopt importable: checked before
-any point is sent.
+:func:`connect` gives a :class:`Connection` to either, its workers checked to import naoopt before
+any point is sent, and closes it (stopping a local cluster) when the sweep ends.
 """
 
 from __future__ import annotations

@@ -14,10 +14,21 @@ from ..results.keys import problem_key
 
 
 def point_key(problem: Problem, robot: Robot, settings: Settings) -> str:
-    """The hash of everything the point's result depends on (:func:`naoopt.results.keys.problem_key`
-    without the ``[simulate]`` table: the model's identity, the sample count, the knee margin, the
-    gait, the support polygon, contact, ground and preview options and the checked ``[optimise]``
-    settings, every float canonical), shortened to 20 hexadecimal digits. Not the name or the path."""
+    """The hash of everything a point's result depends on.
+
+    That is :func:`naoopt.results.keys.problem_key` without the ``[simulate]`` table: the model's
+    identity, the sample count, the knee margin, the gait, the support polygon, contact, ground
+    and preview options and the checked ``[optimise]`` settings, every float canonical. Not the
+    problem's name or path.
+
+    Args:
+        problem: The point's checked problem.
+        robot: The problem's model, loaded.
+        settings: The problem's checked ``[optimise]`` settings (with their defaults).
+
+    Returns:
+        The hash, 20 hexadecimal digits.
+    """
     return problem_key(problem, robot, settings, simulate=False)[:20]
 
 
@@ -37,8 +48,18 @@ def _short(value: object) -> str:
 
 
 def point_name(params: dict[str, object]) -> str:
-    """A folder name from a point's values: ``step_length_0.05-step_time_0.5`` (each key's last
-    part, or its whole dotted path where two keys share a last part)."""
+    """A folder name from a point's values, e.g. ``step_length_0.05-step_time_0.5``.
+
+    Args:
+        params: The point's values by dotted problem key, in the sweep's order.
+
+    Returns:
+        ``<label>_<value>`` for each key, joined by ``-``: the label is the key's last part, or its
+        whole dotted path (dots as ``_``) where two keys share a last part; a value is written
+        shortly (a float as ``%g`` where that is exact, a list's entries joined by ``_``, a file
+        path as its stem). Characters other than letters, digits and ``. _ = -`` become ``_``;
+        ``point`` if nothing is left.
+    """
     last = [k.rsplit(".", 1)[-1] for k in params]
     parts = []
     for key, short, value in zip(params, last, params.values()):
@@ -72,7 +93,19 @@ def _toml_value(value: object) -> str:
 def toml_text(data: dict[str, object], header: str = "") -> str:
     """TOML of a problem file's data (top-level keys, then its tables and their sub-tables).
 
-    The text reads back (:func:`tomllib.loads`) as ``data`` exactly; checked here."""
+    Args:
+        data: A problem file's data, as :func:`tomllib.loads` returns it (booleans, integers,
+            floats, strings, lists and tables).
+        header: Text put first (e.g. comment lines); its trailing newlines are dropped.
+
+    Returns:
+        The TOML text, ending in a newline. It reads back (:func:`tomllib.loads`) as ``data``
+        exactly; checked here.
+
+    Raises:
+        TypeError: A value has no TOML form.
+        ValueError: The text does not read back as ``data`` (a bug, not an input error).
+    """
     lines = [header.rstrip("\n")] if header else []
 
     def table(path: list[str], tbl: dict[str, object]) -> None:

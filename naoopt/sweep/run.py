@@ -1,11 +1,7 @@
 """``naoopt sweep``: every point of a sweep file as a task on a Dask cluster, resumable by key.
 
-The sweep file is read and every point built and checked first (nothing runs or is written when
-the file is malformed). Points whose folder holds their key are skipped (solved, or failed unless
-``retry_failed``); the others are sent to the cluster, and each result is written (atomically)
-as it comes back, with ``sweep.csv`` rewritten (atomically) after it, so an interrupted sweep
-resumes where it stopped. With the compiled kernel (the default), its library is built once per model, as a
-task of its own, before the points that need it, and sent to their workers.
+:func:`run_sweep` runs the points not solved yet and writes each result (:func:`write_point`) and
+``sweep.csv`` as it comes back; :class:`SweepRun` is what it did.
 """
 
 from __future__ import annotations
@@ -29,7 +25,19 @@ from .tasks import build_library, solve_point
 
 @dataclass
 class SweepRun:
-    """What a run of a sweep did: the folder, the points run this time, the counts after it."""
+    """What a run of a sweep did: the folder, the points run this time, the counts after it.
+
+    Attributes:
+        sweep: The sweep run.
+        folder: The sweep's results folder (``<out>/<sweep>/``).
+        ran: The points run this time, by name, in the order they finished.
+        solved: Points solved after the run (this run's and earlier ones).
+        failed: Points failed after the run (this run's and earlier ones).
+        wall_time: Seconds the run took from connecting to the cluster to the last point written
+            (or to writing the tables when nothing ran).
+        rows: The rows of ``sweep.csv``, one a point, in the sweep's order.
+        plots: The names of the plots written into ``folder``.
+    """
 
     sweep: Sweep
     folder: Path
@@ -51,7 +59,22 @@ def _duration(s: float) -> str:
 
 
 def write_point(folder: Path, point: Point, result: dict, compiled: bool) -> Path:
-    """Write a point's result (as the worker returned it) to its folder, atomically."""
+    """Write a point's result (as the worker returned it) to its folder, atomically.
+
+    Args:
+        folder: The sweep's results folder (``<out>/<sweep>/``).
+        point: The point the result is of.
+        result: What :func:`~naoopt.sweep.tasks.solve_point` returned: ``ok``, ``folder``
+            (``<name>`` or ``<name>.failed``), ``files`` (relative path -> bytes), ``failure``,
+            ``point_time`` (s) and ``worker``.
+        compiled: Whether the point was solved with the compiled kernel (recorded in ``point.json``).
+
+    Returns:
+        The folder written, ``<folder>/<result["folder"]>/``: the result's files (its
+        ``summary.json`` naming ``<name>.toml`` as its problem file), ``<name>.toml`` (the whole
+        problem), ``point.json`` (key, values, status, failure) and ``timing.json`` (the worker and
+        times). A solved point's earlier ``<name>.failed/`` is removed.
+    """
     ok = bool(result["ok"])
     info = {
         "name": point.name,
@@ -98,7 +121,16 @@ def run_sweep(
     compiled: bool | None = None,
     progress: Callable[[str], None] = print,
 ) -> SweepRun:
-    """Run a sweep file's points on Dask and write ``<out>/<sweep>/`` (see the module's docstring).
+    """Run a sweep file's points on Dask and write ``<out>/<sweep>/``.
+
+    The sweep file is read and every point built and checked first (nothing runs or is written
+    when the file is malformed). Points whose folder holds their key are skipped (solved, or
+    failed unless ``retry_failed``); the others are sent to the cluster, and each result is
+    written (atomically) as it comes back, with ``sweep.csv`` rewritten (atomically) after it, so
+    an interrupted sweep resumes where it stopped. With the compiled kernel, its library is built
+    once per model, as a task of its own, before the points that need it, and sent to their
+    workers. Interrupted (``KeyboardInterrupt``), the points still out are cancelled and the
+    exception raised again.
 
     Args:
         path: The sweep file.
@@ -108,6 +140,15 @@ def run_sweep(
         retry_failed: Run the points recorded as failed (with the same key) again.
         compiled: Compiled derivatives (default: the sweep file's ``compiled``).
         progress: Called with each progress line.
+
+    Returns:
+        What the run did; ``sweep.json``, ``sweep.csv``, ``timing.csv`` and the plots are written
+        in its ``folder``.
+
+    Raises:
+        SweepFileError: The sweep file is missing or malformed (see :func:`load_sweep`).
+        InputError: ``workers`` is not an integer >= 1, the scheduler cannot be reached or has no
+            worker within 30 s, or the workers cannot import naoopt.
     """
     sweep = load_sweep(path, out)
     folder = sweep.folder(out)

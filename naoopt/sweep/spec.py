@@ -1,30 +1,8 @@
 """Sweep files: a base problem and a grid (or a list) of points, each point a problem with keys replaced.
 
-Example (``problems/library_v5.toml``)::
-
-    base = "library_base_v5.toml"      # the base problem file, relative to this file
-    compiled = true                    # optional: the compiled kernel (default); false: CasADi's evaluator
-
-    [grid]                             # the points are the product of the axes, in this order
-    "gait.step_length" = [0.03, 0.05, 0.07]
-    "gait.step_time" = { start = 0.4, stop = 0.6, num = 3 }
-
-    [derived]                          # optional: keys computed from each point's values
-    "gait.t2" = "0.2 * gait.step_time"
-
-or, instead of ``[grid]``, a list of points (each a table of keys, optionally with a ``name``)::
-
-    [[points]]
-    knee_margin = 0.1
-    "optimise.zmp_margin" = 0.01
-
-A key is any problem key by its dotted path (``model``, ``samples``, ``knee_margin``,
-``gait.<parameter>``, ``support_polygon.x``, ``optimise.<option>``, ``optimise.weights.<joint>``);
-a value is what the problem file takes there. A ``{start, stop, num}`` range gives ``num`` evenly
-spaced values; with lists for ``start`` and ``stop`` it spaces every entry (e.g. a hip-height band
-``optimise.hip_height = [lo, hi]`` moving up). Every point is built and checked exactly as a
-problem file is (:func:`naoopt.gait.problem_from_data`) before any point runs: a malformed sweep
-raises :class:`SweepFileError` naming the sweep file's key.
+:func:`load_sweep` reads a sweep file into a :class:`Sweep` of :class:`Point` objects, every point
+built and checked as a problem file is before any runs; the file's keys are described on the
+Sweeps page of the documentation and in the problem-file reference.
 """
 
 from __future__ import annotations
@@ -102,12 +80,28 @@ class Sweep:
     points: tuple[Point, ...]
 
     def folder(self, out: object) -> Path:
-        """Where the sweep's results go: ``<out>/<name>/``."""
+        """Where the sweep's results go.
+
+        Args:
+            out: The parent folder of the results (e.g. ``results``).
+
+        Returns:
+            ``<out>/<name>/``.
+        """
         return Path(str(out)) / self.name
 
     def describe(self, folder: Path | None = None) -> dict[str, object]:
-        """The sweep as JSON data (``sweep.json``): its file and base (relative to ``folder``, the
-        sweep's results folder, when given), axes and points."""
+        """The sweep as JSON data (``sweep.json``).
+
+        Args:
+            folder: The sweep's results folder: the file and the base are given relative to it;
+                None: as absolute paths.
+
+        Returns:
+            ``sweep`` (the name), ``file``, ``base``, ``axes``, ``grid`` (axis -> values),
+            ``derived`` (key -> expression), ``compiled`` and ``points`` (each point's ``name``,
+            ``key`` and ``params``).
+        """
 
         def where(p: Path) -> str:
             return os.path.relpath(p.resolve(), folder.resolve()) if folder is not None else str(p.resolve())
@@ -131,6 +125,10 @@ def load_sweep(path: object, out: object = "results") -> Sweep:
         path: The sweep file (TOML).
         out: The parent folder of the results: point ``p`` is written to ``<out>/<sweep>/<p>/``,
             and its problem is named for that folder.
+
+    Returns:
+        The sweep, every point built (the base's data with the point's keys, then the derived
+        keys, replaced) and checked as a problem file is, and keyed by :func:`point_key`.
 
     Raises:
         SweepFileError: The file is unreadable, a key is unknown, an axis is empty, a value has

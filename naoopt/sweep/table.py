@@ -22,7 +22,13 @@ from ..models import JOINT_NAMES
 from .spec import Point, Sweep
 
 POINT_FILE = "point.json"
-SOLVED, FAILED, PENDING = "solved", "failed", "pending"
+SOLVED = "solved"
+"""A point's status when its folder ``<point>/`` holds its key."""
+FAILED = "failed"
+"""A point's status when its ``<point>.failed/`` folder holds its key and the ``FAILED`` report; kept
+on a rerun unless ``--retry-failed``."""
+PENDING = "pending"
+"""A point's status when no folder holds its key yet: the next run solves it."""
 #: The figures of a row, after the point's name, its values and its status (SI units).
 FIGURES = (
     "cost",
@@ -59,8 +65,17 @@ def read_point(folder: Path, name: str = POINT_FILE) -> dict[str, Any] | None:
 
 
 def status(sweep_folder: Path, point: Point) -> tuple[str, Path | None]:
-    """(status, folder) of a point: solved if ``<p>/`` holds its key, else failed if ``<p>.failed/``
-    does, else pending."""
+    """The status of a point, from what its folders hold.
+
+    Args:
+        sweep_folder: The sweep's results folder (``<out>/<sweep>/``).
+        point: The point.
+
+    Returns:
+        ``(status, folder)``: :data:`SOLVED` and ``<p>/`` if that folder's ``point.json`` holds
+        the point's key, else :data:`FAILED` and ``<p>.failed/`` if that one's does, else
+        :data:`PENDING` and None.
+    """
     for st, folder in ((SOLVED, sweep_folder / point.name), (FAILED, sweep_folder / f"{point.name}.failed")):
         info = read_point(folder)
         if info is not None and info.get("key") == point.key:
@@ -175,6 +190,14 @@ def write_text(path: Path, text: str) -> None:
 
 
 def read_table(path: object) -> list[dict[str, str]]:
-    """The rows of a ``sweep.csv`` (as strings)."""
+    """The rows of a ``sweep.csv``.
+
+    Args:
+        path: A ``sweep.csv`` written by ``naoopt sweep`` (``results/<sweep>/sweep.csv``).
+
+    Returns:
+        One dict a row, column name -> cell (as a string): ``point``, the swept keys, ``status``
+        and :data:`FIGURES`.
+    """
     with open(str(path), newline="") as fh:
         return list(csv.DictReader(fh))
