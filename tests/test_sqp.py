@@ -30,8 +30,9 @@ def test_a_vector_of_the_wrong_size_is_named(builder, name):
         args[name] = np.zeros(3)
     else:
         args[name] = args[name][:-1]
+    bounds = sqp.Bounds(args.pop("lbg"), args.pop("ubg"), args.pop("lbx", None))
     with pytest.raises(InputError, match=name):
-        sqp.solve(lay, b.kernel("compiled"), **args)
+        sqp.solve(lay, b.kernel("compiled"), args["P"], args["x0"], bounds, args.get("lam_g"))
 
 
 def test_prepare_wants_a_layout(builder):

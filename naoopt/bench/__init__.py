@@ -230,7 +230,7 @@ def bench_optimise(
 
     lbg, ubg, _ = b.bounds()
     t0 = time.perf_counter()
-    r = sqp.solve(b.layout, b.kernel("compiled"), b.data(), x0, lbg, ubg)
+    r = sqp.solve(b.layout, b.kernel("compiled"), b.data(), x0, sqp.Bounds(lbg, ubg))
     lines.append(
         f"  Gauss-Newton SQP + DAQP: {r.status}, {r.iterations:3d} it, solve {time.perf_counter() - t0:6.3f} s, "
         f"objective {r.f:.7f} (cold, from the same start)"

@@ -260,8 +260,8 @@ def solve(
         st: dict[str, object] = {}
         sqp_iterations = 0
         if method == "sqp":
-            r = sqp.solve(lay, kernel, P, x, lbg[keep], ubg[keep], lbx, ubx, lam_g[keep],
-                          None if log == "quiet" else print, b.settings.max_iter, b.n_motion)  # fmt: skip
+            sqp_options = sqp.SqpOptions(None if log == "quiet" else print, b.settings.max_iter, b.n_motion)
+            r = sqp.solve(lay, kernel, P, x, sqp.Bounds(lbg[keep], ubg[keep], lbx, ubx), lam_g[keep], sqp_options)
             sqp_iterations = r.iterations
             for name, v in r.times.items():
                 sqp_times[name] = sqp_times.get(name, 0.0) + v

@@ -161,20 +161,49 @@ def _one_blas_thread(f: Callable[Args, R]) -> Callable[Args, R]:
     return limited
 
 
+@dataclass(frozen=True)
+class Bounds:
+    """The bounds of an SQP's held rows and of its variables.
+
+    Attributes:
+        lbg: Lower bounds of the held rows, one per row of the layout's ``keep``.
+        ubg: Upper bounds of the held rows.
+        lbx: Lower bounds of the variables (None: none).
+        ubx: Upper bounds of the variables (None: none).
+    """
+
+    lbg: np.ndarray
+    ubg: np.ndarray
+    lbx: np.ndarray | None = None
+    ubx: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class SqpOptions:
+    """How the SQP runs and reports.
+
+    Attributes:
+        printer: Gets a header and a line per iteration (objective, largest violation, step, QP
+            rows, step length), as IPOPT's iteration table does (None: nothing printed).
+        max_iter: Iterations at most (capped at :data:`MAX_ITER`).
+        n_global: The variables before the split's 6-wide wrench blocks (None: all of them;
+            taken as all where the Hessian's pattern couples two blocks).
+    """
+
+    printer: Callable[[str], None] | None = None
+    max_iter: int = MAX_ITER
+    n_global: int | None = None
+
+
 @_one_blas_thread
 def solve(
     lay: Layout,
     kernel: Kernel,
     P: np.ndarray,
     x0: np.ndarray,
-    lbg: np.ndarray,
-    ubg: np.ndarray,
-    lbx: np.ndarray | None = None,
-    ubx: np.ndarray | None = None,
+    bounds: Bounds,
     lam_g: np.ndarray | None = None,
-    printer: Callable[[str], None] | None = None,
-    max_iter: int = MAX_ITER,
-    n_global: int | None = None,
+    options: SqpOptions = SqpOptions(),
 ) -> SqpResult:
     """Run the Gauss-Newton SQP on a layout's NLP; numpy's BLAS runs on one thread meanwhile.
 
@@ -192,17 +221,10 @@ def solve(
         x0: The start, ``lay.n_x`` variables (the torso's Hermite values and slopes, m and m/s,
             the free swing's likewise, then the split's wrenches, N and N m), clipped to the
             variables' bounds.
-        lbg: Lower bounds of the held rows, one per row of ``lay.keep``.
-        ubg: Upper bounds of the held rows.
-        lbx: Lower bounds of the variables (default: none).
-        ubx: Upper bounds of the variables (default: none).
+        bounds: The held rows' bounds and the variables' (:class:`Bounds`).
         lam_g: The held rows' multipliers of a warm start, in DAQP's signs (default: zeros;
             those below 1e-6 of the largest, an interior point's inactive rows, are dropped).
-        printer: Gets a header and a line per iteration (objective, largest violation, step, QP
-            rows, step length), as IPOPT's iteration table does (default: nothing printed).
-        max_iter: Iterations at most (capped at :data:`MAX_ITER`).
-        n_global: The variables before the split's 6-wide wrench blocks (default: all of them;
-            taken as all where the Hessian's pattern couples two blocks).
+        options: The iteration log, the iteration limit and the wrench blocks (:class:`SqpOptions`).
 
     Returns:
         The :class:`SqpResult`: the point, the multipliers, the objective, the iterations, whether
@@ -211,8 +233,13 @@ def solve(
     Raises:
         InputError: A vector of the wrong size (named), or not a compiled kernel.
     """
-    sizes = {"P": (P, lay.n_p), "x0": (x0, lay.n_x), "lbg": (lbg, len(lay.keep)), "ubg": (ubg, len(lay.keep)),
-             "lbx": (lbx, lay.n_x), "ubx": (ubx, lay.n_x), "lam_g": (lam_g, len(lay.keep))}  # fmt: skip
+    if not isinstance(bounds, Bounds):
+        raise InputError("bounds", "a naoopt.optimise.solvers.sqp.Bounds", type(bounds).__name__)
+    lbg, ubg, lbx, ubx = bounds.lbg, bounds.ubg, bounds.lbx, bounds.ubx
+    printer, max_iter, n_global = options.printer, options.max_iter, options.n_global
+    sizes = {"P": (P, lay.n_p), "x0": (x0, lay.n_x), "bounds.lbg": (lbg, len(lay.keep)),
+             "bounds.ubg": (ubg, len(lay.keep)), "bounds.lbx": (lbx, lay.n_x), "bounds.ubx": (ubx, lay.n_x),
+             "lam_g": (lam_g, len(lay.keep))}  # fmt: skip
     for name, (v, size) in sizes.items():
         if v is not None and np.shape(v) != (size,):
             raise InputError(name, f"{size} numbers (the layout's)", f"shape {np.shape(v)}")
