@@ -36,7 +36,7 @@ def build_parser() -> argparse.ArgumentParser:
     o.add_argument("problem", help="a problem file, e.g. problems/paper_walk.toml")
     o.add_argument("--out", default="results", help="parent folder of the results (default: results)")
     log = o.add_mutually_exclusive_group()
-    log.add_argument("--quiet", action="store_true", help="no IPOPT log")
+    log.add_argument("--quiet", action="store_true", help="no solver log and no table: the verdict lines only")
     log.add_argument("--verbose", action="store_true", help="IPOPT's whole log (banner, sizes, statistics)")
     o.add_argument(
         "--evaluator",
@@ -84,9 +84,12 @@ def build_parser() -> argparse.ArgumentParser:
     en = what.add_parser("naoqi", help="a gait as ALMotion.angleInterpolation's names, angles and times (JSON)")
     en.add_argument("folder", help="a results folder, e.g. results/paper_walk_v5")
     en.add_argument("--gait", default="optimised", choices=["optimised", "baseline"])
-    en.add_argument("--cycles", type=int, default=1, help="cycles (two steps each) to play (default: 1)")
+    en.add_argument(
+        "--cycles", type=int, default=None, help="cycles (two steps each) to play (default: a walk of 10 s)"
+    )
     en.add_argument("--lead-in", type=float, default=1.0, help="s from the call to the first key (default: 1)")
     en.add_argument("--out", required=True, help="the JSON file to write (play_naoqi.py is written beside it)")
+    en.add_argument("--force", action="store_true", help="export a failed optimisation too (the file says so)")
     en.set_defaults(func=sweep.export)
     cmp = sub.add_parser("compare", help="re-print the comparison table of a results folder")
     cmp.add_argument("folder", nargs="+", help="e.g. results/paper_walk (several with --markdown)")
@@ -119,6 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument(
         "--no-plots", action="store_true", help="write no figures (the summary, and the video if asked, only)"
     )
+    sim.add_argument("--force", action="store_true", help="replay a failed optimisation too (its figures say so)")
     sim.set_defaults(func=simulate.simulate)
     rg = sub.add_parser(
         "regenerate", help="regenerate results/, codegen/ and docs/img/ from the code (what is stale, or --all)"
@@ -143,12 +147,15 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
-    args = build_parser().parse_args(argv)
     try:
+        args = build_parser().parse_args(argv)
         return int(args.func(args))
     except NaooptError as exc:
         print(f"naoopt: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # Ctrl-C: one line; every result is written atomically, so nothing is half-written
+        print("naoopt: interrupted; nothing was half-written (rerun the same command)", file=sys.stderr)
+        return 130
     except BrokenPipeError:  # the reader went away (naoopt compare ... | head): end quietly
         import os
 

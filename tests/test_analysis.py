@@ -278,6 +278,9 @@ def test_unreachable_torso_height(folder):
     assert "the left sole is 53.51 mm out of reach" in msg
     assert exc.value.details["time"] == 0.0 and "left sole" in exc.value.details["constraint"]
     assert "40 of 40 samples" in msg
+    # the message names the keys that place the soles and the hips, with their values
+    assert "[gait] step_length = 0.05" in msg and "torso_height_min = 0.3," in msg
+    assert "torso_height_max = 0.31 (m)" in msg
 
 
 def test_unreachable_knee_margin(folder):

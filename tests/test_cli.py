@@ -5,11 +5,14 @@ from __future__ import annotations
 import ast
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from naoopt import cli, models
+
+ROOT = Path(__file__).resolve().parents[1]
 
 CROUCH = [0.0, 0.0, -0.45, 0.9, -0.45, 0.0]  # the demo's pose of each leg
 
@@ -86,3 +89,102 @@ def test_python_dash_m():
     )
     assert proc.returncode == 0, proc.stderr
     _check_demo_output(proc.stdout, models.paper())
+
+
+def _actions(parser: object) -> list[tuple[str, object]]:
+    """(command path, action) of every option of the parser and its sub-commands."""
+    import argparse
+
+    out = []
+
+    def walk(p: argparse.ArgumentParser, path: str) -> None:
+        for a in p._actions:
+            if isinstance(a, argparse._SubParsersAction):
+                for name, sub in a.choices.items():
+                    walk(sub, f"{path} {name}".strip())
+            elif a.option_strings:
+                out.append((path, a))
+
+    walk(parser, "")  # type: ignore[arg-type]
+    return out
+
+
+#: Options whose help describes a default the code derives (the parser leaves them None).
+DESCRIBED = {
+    ("codegen", "--out"): "codegen/<model>/",
+    ("sweep", "--workers"): "one per core",
+    ("simulate", "--gait"): "every gait CSV",
+    ("regenerate", "--root"): "the current folder",
+    ("bench", "--model"): "nao_v5; dynamics: both",
+    ("export naoqi", "--cycles"): "a walk of 10 s",
+}
+
+
+def test_the_help_texts_defaults_are_the_parsers_and_the_codes():
+    """Every '(default X)' a help text names is the parser's default, or, for the options the
+    parser leaves unset (None: the problem file decides), the settings' own default."""
+    import re
+
+    from naoopt import codegen
+    from naoopt.simulate.settings import SimSettings
+
+    checked, described = 0, set()
+    for path, action in _actions(cli.build_parser()):
+        m = re.search(r"\(default:? ([^)]+)\)", action.help or "")
+        if not m or isinstance(action.default, bool):  # a flag's help says what it switches
+            continue
+        said, key = m.group(1).strip(), (path, action.option_strings[-1])
+        if key in DESCRIBED:
+            assert said == DESCRIBED[key], key
+            described.add(key)
+            continue
+        if action.default is not None:
+            want = action.default
+        elif key == ("codegen", "--flags"):
+            want = " ".join(codegen.DEFAULT_FLAGS)
+        else:
+            assert path == "simulate", f"{key}: the help names a default the parser lacks"
+            want = getattr(SimSettings(), action.dest)
+        assert said == (f"{want:g}" if isinstance(want, float) else str(want)), (key, said, want)
+        checked += 1
+    assert checked >= 18 and described == set(DESCRIBED)
+
+
+def test_ctrl_c_during_optimise_is_one_line_and_leaves_nothing(tmp_path):
+    """A real SIGINT while ``naoopt optimise`` runs: exit 130, one line, no traceback, no temporary folder."""
+    import os
+    import signal
+    import time
+
+    out = tmp_path / "results"
+    out.mkdir()
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "naoopt", "optimise", "problems/paper_walk_v5.toml", "--quiet", "--out", str(out)],
+        cwd=str(ROOT),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+    )
+    time.sleep(2.5)  # importing, building the problem or solving: the interrupt lands in the work
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, (proc.returncode, stderr[-2000:])
+    assert "Traceback" not in stderr and len(stderr.strip().splitlines()) == 1, stderr
+    assert list(out.iterdir()) == [], "nothing half-written, no temporary folder"
+
+
+def test_compare_markdown_skips_what_is_not_a_results_folder(capsys, tmp_path):
+    (tmp_path / "empty").mkdir()
+    assert cli.main(["compare", "--markdown", str(ROOT / "results" / "paper_walk"), str(tmp_path / "empty")]) == 0
+    captured = capsys.readouterr()
+    assert "| paper_walk |" in captured.out
+    assert captured.err.strip() == f"naoopt: skipped {tmp_path / 'empty'}: not a results folder (no summary.json)"
+    assert cli.main(["compare", "--markdown", str(tmp_path / "empty")]) == 2
+
+
+def test_sweep_given_a_problem_file_says_what_a_sweep_file_is(capsys):
+    assert cli.main(["sweep", str(ROOT / "problems" / "paper_walk_v5.toml")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "base: expected a sweep file" in err and "run 'naoopt optimise' on it" in err

@@ -174,7 +174,7 @@ def test_cli_optimise_failure(tmp_path, capsys):
         assert f"t = {v['from_t']:.3f}..{v['to_t']:.3f} s" in line and "by up to" in line
     assert str(out / f"{NAME}.failed") in captured.err
     assert not (out / NAME).exists()
-    assert "paper" in captured.out and "optimised" in captured.out  # the table is still printed
+    assert "paper" in captured.out and "optimised" in captured.out  # the verdict lines name every gait
 
 
 # --- 7. naoopt compare -------------------------------------------------------------------------------

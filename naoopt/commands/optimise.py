@@ -31,7 +31,9 @@ def analyse(args: argparse.Namespace) -> int:
 
 
 def optimise(args: argparse.Namespace) -> int:
-    from ..results.compare import table
+    """``naoopt optimise``: the table (unless ``--quiet``), then one verdict line per gait."""
+    from .. import models
+    from ..results.compare import table, verdicts
     from ..results.folder import run_optimise
 
     summary, target, ok = run_optimise(
@@ -43,7 +45,10 @@ def optimise(args: argparse.Namespace) -> int:
         verbose=args.verbose,
         method=args.method,
     )
-    print(table(summary))
+    if not args.quiet:
+        print(table(summary))
+    for line in verdicts(summary, models.load(summary["model"]).effort):
+        print(line)
     if not ok:
         print(f"naoopt: optimisation failed: {summary['solver']['status']}", file=sys.stderr)
         for v in summary["violations"]:
@@ -54,7 +59,8 @@ def optimise(args: argparse.Namespace) -> int:
             )
         print(f"  the failed attempt is in {target}; earlier results are untouched", file=sys.stderr)
         return 1
-    print(f"wrote {target}")
+    if not args.quiet:
+        print(f"wrote {target}")
     return 0
 
 
@@ -69,7 +75,15 @@ def compare(args: argparse.Namespace) -> int:
     if args.markdown:
         from ..results.tables import markdown
 
-        print(markdown([Path(f) for f in args.folder]))
+        folders = [Path(f) for f in args.folder if (Path(f) / "summary.json").is_file()]
+        for f in args.folder:
+            if not (Path(f) / "summary.json").is_file():
+                print(f"naoopt: skipped {f}: not a results folder (no summary.json)", file=sys.stderr)
+        if not folders:
+            raise InputError(
+                "folder", "results folders with a summary.json (from 'naoopt optimise')", " ".join(args.folder)
+            )
+        print(markdown(folders))
         return 0
     if len(args.folder) != 1:
         raise InputError("folder", "one results folder (several only with --markdown)", " ".join(args.folder))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 
 
@@ -39,8 +40,16 @@ def export(args: argparse.Namespace) -> int:
     from .. import export
 
     if args.what == "naoqi":
-        path = export.export_naoqi(args.folder, args.out, gait=args.gait, cycles=args.cycles, lead_in=args.lead_in)
-        print(f"wrote {path} and {path.parent / export.naoqi.PLAYER} ({args.cycles} cycle(s) of the {args.gait} gait)")
+        path = export.export_naoqi(
+            args.folder, args.out, gait=args.gait, cycles=args.cycles, lead_in=args.lead_in, force=args.force
+        )
+        data = json.loads(path.read_text())
+        seconds = data["cycles"] * data["cycle_time"]
+        print(f"wrote {path} and {path.parent / export.naoqi.PLAYER} ({data['cycles']} cycle(s) of the {args.gait} "
+              f"gait: {seconds:.1f} s)")  # fmt: skip
+        failed = data.get("failed_plan")
+        if failed:
+            print(f"  made from a FAILED plan ({failed}): not a gait to play")
         return 0
     lib = export.load_library(args.folder)
     acc = export.accuracy(lib, export.check_gaits(args.check)) if args.check else None

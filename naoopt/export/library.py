@@ -17,6 +17,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..models import JOINT_NAMES
+from ..results.report import failure
 
 AXES = ("gait.step_length", "gait.step_time")
 
@@ -32,6 +33,7 @@ class Gait:
         t: Sample times (n, s), uniform over one cycle from 0.
         q: Joint angles at ``t`` (n x 12, rad, NAOqi joint order).
         folder: The results folder it was read from ("" if none).
+        failure: Why its optimisation failed, where it was read with ``force``; None otherwise.
     """
 
     name: str
@@ -40,25 +42,31 @@ class Gait:
     t: np.ndarray
     q: np.ndarray
     folder: str = ""
+    failure: str | None = None
 
 
-def read_gait(folder: object, gait: str = "optimised") -> Gait:
+def read_gait(folder: object, gait: str = "optimised", force: bool = False) -> Gait:
     """A results folder's gait, from its CSV and ``summary.json``.
 
     Args:
         folder: A results folder written by ``naoopt optimise`` (``results/<problem>/``), or a
             sweep point's folder.
         gait: ``optimised`` or ``baseline``: the CSV read.
+        force: Read the gait of a failed optimisation too (the gait records its failure).
 
     Returns:
         The gait, named for the folder, its step length and time from ``summary.json -> gait``.
 
     Raises:
-        InputError: ``gait`` is neither, the CSV or ``summary.json`` is missing, the CSV lacks the
+        InputError: The folder holds a failed optimisation (without ``force``), ``gait`` is
+            neither, the CSV or ``summary.json`` is missing, the CSV lacks the
             columns ``t`` and ``q_<joint>`` or holds other than numbers, or it is not sampled
             uniformly over one cycle from t = 0 (at least 4 samples).
     """
     f = Path(str(folder))
+    failed = failure(f)
+    if failed and not force:
+        raise InputError("folder", "a results folder of a successful optimisation (or --force)", f"{f}: {failed}")
     path = f / f"{gait}.csv"
     if gait not in ("optimised", "baseline") or not path.is_file() or not (f / "summary.json").is_file():
         raise InputError("folder", f"a results folder with {gait}.csv and summary.json", str(f))
@@ -73,7 +81,7 @@ def read_gait(folder: object, gait: str = "optimised") -> Gait:
     n, cycle = len(t), 2 * float(g["step_time"])
     if n < 4 or not np.allclose(t, np.arange(n) * cycle / n, atol=1e-9, rtol=0):
         raise InputError("folder", "a gait sampled uniformly over one cycle from t = 0", str(path))
-    return Gait(f.name, float(g["step_length"]), float(g["step_time"]), t, q, str(f))
+    return Gait(f.name, float(g["step_length"]), float(g["step_time"]), t, q, str(f), failed)
 
 
 def periodic_moments(y: np.ndarray) -> np.ndarray:

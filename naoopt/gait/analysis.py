@@ -343,9 +343,19 @@ def check_reachable(robot: Robot, problem: Problem, data: dict[str, np.ndarray])
                 fails.append((ti, f"{j.name} {q[i, k]:.4f} rad is outside its limits [{j.lower}, {j.upper}]"))
     if fails:
         t0, why = fails[0]
+        g = problem.gait
+        keys = (
+            f"; the keys that place the soles and the hips: [gait] step_length = {g.step_length:g}, "
+            f"foot_separation = {g.foot_separation:g}, foot_lift = {g.foot_lift:g}, torso_height_min = "
+            f"{g.torso_height_min:g}, torso_height_max = {g.torso_height_max:g} (m)"
+            if "out of reach" in why
+            else f"; the problem's knee_margin = {problem.knee_margin:g} rad"
+            if "knee-bend margin" in why
+            else ""
+        )
         raise UnreachableError(
             f"model {robot.name} cannot follow the gait of {problem.name}: at t = {t0:.4f} s {why} "
-            f"({len(fails)} violations at {len({f[0] for f in fails})} of {len(t)} samples)",
+            f"({len(fails)} violations at {len({f[0] for f in fails})} of {len(t)} samples){keys}",
             time=t0,
             constraint=why,
             count=len(fails),

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..models import JOINT_NAMES
 
 
@@ -128,4 +130,60 @@ def table(summary: dict) -> str:
     return "\n".join(lines)
 
 
-__all__ = ["GAITS", "TITLES", "table"]
+def _own_gait(summary: dict) -> str:
+    """What the problem file's own gait is: the paper's published splines, or the user's."""
+    source = (summary.get("gait") or {}).get("source")
+    return "published splines, the paper's" if source == "published" else "your splines"
+
+
+def verdicts(summary: dict, effort: np.ndarray) -> list[str]:
+    """One line per gait of a results folder: whether it is safe to try, or the first reason not.
+
+    Args:
+        summary: The folder's ``summary.json`` (with its ``simulation`` where it was simulated).
+        effort: The model's torque limits (N m, ``JOINT_NAMES`` order; NaN: none).
+
+    Returns:
+        The optimised gait's line first, then the baselines' (the file's own splines, preview
+        control), each saying it is a baseline.
+    """
+    from .report import plan_problem
+
+    names = {"optimised": "optimised", "baseline": _own_gait(summary), "preview": "preview control",
+             "preview_multibody": "preview control + multibody correction"}  # fmt: skip
+    lines = []
+    for key in ("optimised", "baseline", "preview", "preview_multibody"):
+        g = summary.get(key)
+        if g is None:
+            continue
+        role = "" if key == "optimised" else " (a baseline)"
+        problem = plan_problem(summary, key, effort)
+        if key == "optimised" and summary.get("failure"):
+            lines.append(f"{names[key]}: FAILED ({summary['failure']}): not a gait to play")
+            continue
+        if problem:
+            plan = f"breaks a limit: {problem}"
+        else:
+            torque = [t["peak"] / e for t, e in zip((g.get("torque") or {}).values(), effort) if np.isfinite(e)]
+            zmp = (summary.get("verification") or {}).get("min_zmp_margin") if key == "optimised" else None
+            zmp = (g.get("zmp") or {}).get("min_margin") if zmp is None else zmp
+            plan = (
+                f"within every limit (speed {g.get('peak_speed_ratio', float('nan')):.2f}, "
+                f"torque {max(torque, default=float('nan')):.2f} of the limits, ZMP >= {1e3 * zmp:.1f} mm"
+                + (" at the dense re-check)" if key == "optimised" else ")")
+            )
+        sim = (summary.get("simulation") or {}).get(key)
+        if sim is None:
+            walk = "not simulated yet (naoopt simulate)"
+        else:
+            st = sim.get("settings") or {}
+            how = (
+                f"{st.get('control', '?')} control, kp {st.get('kp', float('nan')):g}, from its {st.get('start', '?')}"
+            )
+            walk = f"simulated: {sim['verdict']} ({how})"
+        safe = key == "optimised" and not problem and sim is not None and sim.get("verdict") == "walked"
+        lines.append(f"{names[key]}{role}: {plan}; {walk}" + (" -> safe to try in simulation" if safe else ""))
+    return lines
+
+
+__all__ = ["GAITS", "TITLES", "table", "verdicts"]

@@ -270,6 +270,14 @@ def optimise_problem(
     }
     summary["verification"] = verification
     summary["violations"] = problems
+    first = problems[0] if problems else None
+    summary["failure"] = (
+        None
+        if ok
+        else f"{first['constraint']} by up to {first['max_by']:.3g}"
+        if first
+        else f"the solver stopped: {result.status}"
+    )
     summary["timing"] = {"solver": {"wall_time": result.wall_time, "timings": result.timings()}}
 
     def fill(folder: Path) -> None:

@@ -30,6 +30,8 @@ __all__ = [
     "TIMING_FILE",
     "atomic_folder",
     "carry_simulations",
+    "failure",
+    "plan_problem",
     "columns",
     "file_sha256",
     "plot_all",
@@ -397,3 +399,59 @@ def _figures(folder: Path, gaits: dict[str, Analysis], first: Analysis, plt: Any
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     save(fig, "feet.png", left=0.055, right=0.988, bottom=0.13, top=0.919, wspace=0.14)
+
+
+def failure(folder: Path) -> str | None:
+    """Why a results folder's plan is a failed one, or None for a successful optimisation.
+
+    Args:
+        folder: A results folder (``results/<problem>/`` or ``<problem>.failed/``).
+
+    Returns:
+        ``summary.json -> failure`` where the folder records it; for a folder of an older version,
+        the first line of its ``FAILED`` report, or ``"failed"`` for a ``.failed`` folder.
+    """
+    try:
+        summary = json.loads((folder / "summary.json").read_text())
+    except (OSError, json.JSONDecodeError):
+        summary = {}
+    if "failure" in summary:
+        return summary["failure"]
+    if (folder / "FAILED").is_file():
+        return (folder / "FAILED").read_text().splitlines()[0].strip() or "failed"
+    return "failed" if folder.name.endswith(".failed") else None
+
+
+def plan_problem(summary: dict[str, Any], gait: str, effort: np.ndarray) -> str | None:
+    """The first limit a planned gait of a summary breaks, or None when it holds every one.
+
+    The limits: the ZMP inside the support polygon, every joint's peak speed within its limit and
+    its peak torque within ``effort``; a gait the model cannot follow (``unreachable``); and for
+    the optimised gait, the optimisation's own failure and its dense re-check.
+
+    Args:
+        summary: A results folder's ``summary.json``.
+        gait: The gait's key (``baseline``, ``optimised``, ``preview``, ``preview_multibody``).
+        effort: The model's torque limits (N m, in ``JOINT_NAMES`` order; NaN: none).
+
+    Returns:
+        A short reason (e.g. ``"ZMP 11.9 mm outside the support polygon"``), or None.
+    """
+    g = summary.get(gait) or {}
+    if gait == "optimised" and summary.get("failure"):
+        return f"the optimisation failed: {summary['failure']}"
+    if g.get("unreachable"):
+        return str(g["unreachable"])
+    margin = (g.get("zmp") or {}).get("min_margin")
+    if margin is not None and margin < -1e-9:
+        return f"ZMP {-1e3 * margin:.1f} mm outside the support polygon"
+    for j, s in (g.get("speed") or {}).items():
+        if s.get("ratio") is not None and s["ratio"] > 1 + 1e-9:
+            return f"{j} at {s['ratio']:.2f}x its speed limit"
+    for (j, t), e in zip((g.get("torque") or {}).items(), effort):
+        if np.isfinite(e) and t.get("peak") is not None and t["peak"] > e * (1 + 1e-9):
+            return f"{j} at {t['peak'] / e:.2f}x its torque limit"
+    if gait == "optimised" and summary.get("violations"):
+        v = summary["violations"][0]
+        return f"{v['constraint']} by up to {v['max_by']:.3g} at the dense re-check"
+    return None

@@ -87,6 +87,9 @@ def markdown(folders: list[Path]) -> str:
         def sim(gait: str, key: str, scale: float = 1.0, s: dict = s) -> str:
             v = _get(s, "simulation", gait, key)
             if isinstance(v, bool):
+                outside = _get(s, "simulation", gait, "plan_problem")
+                if v and outside:
+                    return f"yes, outside its plan's limits: {outside}"
                 if v:
                     return "yes"
                 t_fall = _get(s, "simulation", gait, "t_fall")

@@ -16,7 +16,7 @@ from .._files import atomic_folder
 from ..errors import InputError
 from ..gait import Problem, load_problem
 from ..results.compare import GAITS
-from ..results.report import TIMING_FILE, file_sha256
+from ..results.report import TIMING_FILE, failure, file_sha256, plan_problem
 from .measure import measure
 from .plan import load_plan
 from .plots import plot_rollout
@@ -28,6 +28,8 @@ from .video import FORMATS, write_video
 
 #: Gait names accepted besides the summary keys: the paper's gait is the baseline.
 ALIASES = {"paper": "baseline"}
+#: The verdict of a gait that walked while its plan breaks a limit (not "walked").
+WALKED_OUTSIDE = "walked outside its plan's limits"
 #: The figures of :func:`~naoopt.simulate.measure.measure` that differ at every run (wall times):
 #: written to ``sim_<gait>/timing.json``, not to ``simulation.json`` or ``summary.json``.
 RUN_DEPENDENT = ("wall_time", "real_time_factor")
@@ -113,6 +115,7 @@ def run_simulate(
     options: dict[str, object] | None = None,
     video: str | None = None,
     plots: bool = True,
+    force: bool = False,
 ) -> tuple[dict, dict[str, Rollout]]:
     """Replay ``gaits`` (default: every gait of the folder) and write the results.
 
@@ -134,6 +137,14 @@ def run_simulate(
             ``.mp4`` or ``.png``) in an existing folder; with several gaits the gait's name is
             added to the file's stem.
         plots: Write the figures (``tracking.png``, ``cop.png``, ``torso.png``, ``torques.png``).
+        force: Replay the gaits of a failed optimisation too; their figures then say so
+            (``from_failed_plan``: why it failed).
+
+    A gait's verdict is ``"walked"`` only where it walked and its plan held every limit
+    (:func:`~naoopt.results.report.plan_problem`: the ZMP inside the soles, speeds and torques
+    within NAO's, a successful optimisation); a plan that breaks one and walks anyway is
+    ``"walked outside its plan's limits"`` (``plan_problem`` names the limit; ``walked`` stays the
+    physical outcome).
 
     Returns:
         ``(summary, rollouts)``: the updated summary (with each replayed gait's ``wall_time`` and
@@ -141,7 +152,8 @@ def run_simulate(
         :class:`~naoopt.simulate.run.Rollout` of each gait by key.
 
     Raises:
-        InputError: The folder has no readable ``summary.json`` or no problem file, a gait is not
+        InputError: The folder holds a failed optimisation (without ``force``), the folder has no
+            readable ``summary.json`` or no problem file, a gait is not
             in the folder, the video is not a known format or folder (or MP4 without ``ffmpeg``),
             an option is invalid, or the summary is of another model than the problem's.
         ProblemFileError: The problem file, or its ``[simulate]`` table, is invalid.
@@ -149,6 +161,9 @@ def run_simulate(
             (:func:`~naoopt.simulate.robot.check`).
     """
     path, summary, problem, settings, keys = prepare(folder, gaits, options)
+    failed = failure(path)
+    if failed and not force:
+        raise InputError("folder", "a results folder of a successful optimisation (or --force)", f"{path}: {failed}")
     targets = video_targets(path, keys, video)
     robot = models.load(problem.model)
     if summary.get("model") not in (None, robot.name):
@@ -160,6 +175,11 @@ def run_simulate(
         r = rollout(sim, load_plan(path / f"{key}.csv"), settings)
         fig = measure(r)
         timing = {k: fig.pop(k) for k in RUN_DEPENDENT}  # kept out of the tracked files
+        fig["plan_problem"] = plan_problem(summary, key, robot.effort)
+        if fig["verdict"] == "walked" and fig["plan_problem"]:
+            fig["verdict"] = WALKED_OUTSIDE
+        if failed:
+            fig["from_failed_plan"] = failed
         fig["plan_sha256"] = file_sha256(path / f"{key}.csv")
         fig["key"] = summary.get("key")
         fig["settings"] = settings_record(r)
@@ -194,6 +214,7 @@ def run_simulate(
 __all__ = [
     "ALIASES",
     "RUN_DEPENDENT",
+    "WALKED_OUTSIDE",
     "available",
     "prepare",
     "problem_file",

@@ -141,6 +141,14 @@ def load_sweep(path: object, out: object = "results") -> Sweep:
         data = tomllib.loads(p.read_text())
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise SweepFileError(p, "path", "valid TOML", str(exc)) from None
+    if "base" not in data and "model" in data:  # a problem file given to naoopt sweep
+        raise SweepFileError(
+            p,
+            "base",
+            "a sweep file: 'base = \"<problem>.toml\"' (the problem it varies) and a [grid] or [[points]] of "
+            "the keys to vary (this is a problem file: run 'naoopt optimise' on it)",
+            "a problem file",
+        )
     for key in data:
         if key not in TOP:
             raise SweepFileError(p, key, "one of the keys " + ", ".join(TOP), "an unknown key")

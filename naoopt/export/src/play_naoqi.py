@@ -1,7 +1,7 @@
 #!/usr/bin/env python
 """Play a gait written by 'naoopt export naoqi' on a NAO robot (NAOqi Python SDK, Python 2.7 or 3).
 
-    python play_naoqi.py GAIT.json --ip 192.168.1.12 [--port 9559] [--speed 1.0]
+    python play_naoqi.py GAIT.json --ip 192.168.1.12 [--port 9559]
     python play_naoqi.py GAIT.json --dry-run          # check the file; no robot, no SDK needed
 
 The robot is woken up (stiff joints), moved to the gait's first posture over the file's lead-in
@@ -36,17 +36,15 @@ def main(argv=None):
     p.add_argument("file", help="the JSON file written by 'naoopt export naoqi'")
     p.add_argument("--ip", default=None, help="the robot's address")
     p.add_argument("--port", type=int, default=9559)
-    p.add_argument("--speed", type=float, default=1.0, help="time scale: 0.5 plays at half speed")
     p.add_argument("--dry-run", action="store_true", help="check the file and print what would be played")
     args = p.parse_args(argv)
     with open(args.file) as fh:
         data = json.load(fh)
     names, angles, times = check(data)
-    if args.speed <= 0:
-        p.error("--speed must be > 0")
-    times = [[t / args.speed for t in ts] for ts in times]
+    # no time scaling: a gait played faster or slower is not the one whose limits were checked
+    # (optimise it at the step time wanted instead)
     print(
-        "%s: %d joints, %d keys, %.2f s (%d cycle(s) of %.3f s after a %.2f s lead-in), at speed %g"
+        "%s: %d joints, %d keys, %.2f s (%d cycle(s) of %.3f s after a %.2f s lead-in)"
         % (
             args.file,
             len(names),
@@ -55,7 +53,6 @@ def main(argv=None):
             data["cycles"],
             data["cycle_time"],
             data["lead_in"],
-            args.speed,
         )
     )
     if args.dry_run:
