@@ -99,6 +99,10 @@ def test_walked_only_where_the_plan_held_its_limits() -> None:
     strong = json.loads(json.dumps(s))
     strong["optimised"]["torque"]["LHipRoll"]["peak"] = 2 * effort[1]
     assert plan_problem(strong, "optimised", effort) == "LHipRoll at 2.00x its torque limit"
+    between = json.loads((ROOT / "results" / "fast_walk" / "summary.json").read_text())
+    problem = plan_problem(between, "optimised", models.paper().effort)
+    assert problem.startswith("ZMP 1.7 mm outside the support polygon between the solver's samples"), problem
+    assert between["simulation"]["optimised"]["verdict"] == WALKED_OUTSIDE
     lines = verdicts(s, effort)
     assert lines[0].startswith("optimised: within every limit") and lines[0].endswith("safe to try in simulation")
     assert lines[1].startswith("published splines, the paper's (a baseline): breaks a limit: ZMP")

@@ -427,7 +427,8 @@ def plan_problem(summary: dict[str, Any], gait: str, effort: np.ndarray) -> str 
 
     The limits: the ZMP inside the support polygon, every joint's peak speed within its limit and
     its peak torque within ``effort``; a gait the model cannot follow (``unreachable``); and for
-    the optimised gait, the optimisation's own failure and its dense re-check.
+    the optimised gait, the optimisation's own failure and its dense re-check (the ZMP inside the
+    polygon between the solver's samples too, every violation it reports).
 
     Args:
         summary: A results folder's ``summary.json``.
@@ -445,6 +446,9 @@ def plan_problem(summary: dict[str, Any], gait: str, effort: np.ndarray) -> str 
     margin = (g.get("zmp") or {}).get("min_margin")
     if margin is not None and margin < -1e-9:
         return f"ZMP {-1e3 * margin:.1f} mm outside the support polygon"
+    dense = (summary.get("verification") or {}).get("min_zmp_margin") if gait == "optimised" else None
+    if dense is not None and dense < -1e-9:
+        return f"ZMP {-1e3 * dense:.1f} mm outside the support polygon between the solver's samples (dense re-check)"
     for j, s in (g.get("speed") or {}).items():
         if s.get("ratio") is not None and s["ratio"] > 1 + 1e-9:
             return f"{j} at {s['ratio']:.2f}x its speed limit"
