@@ -166,6 +166,9 @@ def test_ctrl_c_during_optimise_is_one_line_and_leaves_nothing(tmp_path):
         stderr=subprocess.PIPE,
         text=True,
         env=env,
+        # a process started in the background of a non-interactive shell (as CI may be) inherits
+        # SIGINT ignored, and Python then installs no KeyboardInterrupt: restore the default
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     time.sleep(2.5)  # importing, building the problem or solving: the interrupt lands in the work
     proc.send_signal(signal.SIGINT)
