@@ -184,7 +184,7 @@ def test_cli_compare(runs, capsys):
     assert captured.err == ""
     lines = captured.out.splitlines()
     assert captured.out == compare.table(runs.summary) + "\n"
-    header = ["paper", "preview", "preview+mb", "optimised", "change"]
+    header = ["published", "preview", "preview+mb", "optimised", "change"]  # the file's own: the paper's
     assert [line.split() for line in lines].count(header) == 1  # the column header: all four gaits
     for j in known.NAOQI_JOINTS:
         assert sum(line.split()[0] == j for line in lines if line.split()) == 4  # RMS, peak torque, speed, qdd
@@ -223,7 +223,7 @@ def test_table_shows_the_preview_rows_only_where_there_are_preview_gaits(runs):
     assert float(ratio[3]) == pytest.approx(s["optimised"]["cost"] / s["preview"]["cost"], abs=6e-4)
     old = {k: v for k, v in s.items() if k not in ("preview", "preview_multibody")}  # an older folder
     old_lines = compare.table(old).splitlines()
-    assert [line.split() for line in old_lines].count(["paper", "optimised", "change"]) == 1
+    assert [line.split() for line in old_lines].count(["published", "optimised", "change"]) == 1
     assert not any(line.startswith(("ZMP error/plan", "cost / preview")) for line in old_lines)
 
 

@@ -41,7 +41,8 @@ def table(summary: dict) -> str:
     """
     if summary.get("optimised") is None:
         return "no optimised gait in this folder: run 'naoopt optimise' on its problem"
-    gaits = [(k, title, summary[k]) for k, title in GAITS if summary.get(k) is not None]
+    own = "published" if (summary.get("gait") or {}).get("source") == "published" else "yours"
+    gaits = [(k, own if k == "baseline" else title, summary[k]) for k, title in GAITS if summary.get(k) is not None]
     b = summary["baseline"]
     W = 11
 
@@ -73,6 +74,7 @@ def table(summary: dict) -> str:
         f"{summary['problem']} on {summary['model']}: {summary['samples']} samples, solver {sv['status']} "
         f"in {sv['iterations']} iterations" + ("" if wall is None else f", {wall:.2f} s"),
         f"{'':22s}" + "".join(f"{t:>{W}s}" for _, t, _ in gaits) + f"{'change':>9s}",
+        f"({own}: {_own_gait(summary)}, the problem file's own gait; change: the optimised gait against it)",
         row("cost (objective)", [get(g, "cost") for *_, g in gaits]),
         row("energy |tau.qd| (J)", [get(g, "energy") for *_, g in gaits]),
         row(
@@ -114,7 +116,7 @@ def table(summary: dict) -> str:
     over = [t for k, t, g in gaits if k == "baseline" and (get(g, "peak_speed_ratio") or 0.0) > 1.0]
     if over:
         lines.append(
-            f"the paper's gait exceeds a speed limit ({b['peak_speed_joint']} at "
+            f"the file's own splines exceed a speed limit ({b['peak_speed_joint']} at "
             f"{get(b, 'peak_speed_ratio'):.2f}x): it stays the baseline, reported as it is"
         )
     for _, title, g in gaits:
