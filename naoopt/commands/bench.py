@@ -6,6 +6,14 @@ import argparse
 
 
 def bench(args: argparse.Namespace) -> int:
+    """``naoopt bench``: runs the benchmark named by ``args.what`` and prints its figures.
+
+    Args:
+        args: The parsed command line.
+
+    Returns:
+        The exit code.
+    """
     from .. import bench, models
 
     if args.what == "kinematics":

@@ -8,6 +8,14 @@ import numpy as np
 
 
 def demo(args: argparse.Namespace) -> int:
+    """``naoopt demo``: FK and the closed-form IK of a crouched pose of ``args.model``.
+
+    Args:
+        args: The parsed command line.
+
+    Returns:
+        The exit code.
+    """
     from .. import kinematics, models
 
     robot = models.load(args.model)
@@ -23,6 +31,14 @@ def demo(args: argparse.Namespace) -> int:
 
 
 def codegen(args: argparse.Namespace) -> int:
+    """``naoopt codegen``: writes a model's C library (or, with ``--nlp``, the optimiser's kernel).
+
+    Args:
+        args: The parsed command line.
+
+    Returns:
+        The exit code.
+    """
     import time
     from pathlib import Path
 

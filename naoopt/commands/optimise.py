@@ -7,6 +7,14 @@ import sys
 
 
 def analyse(args: argparse.Namespace) -> int:
+    """``naoopt analyse``: a problem's gait and the preview gaits through its model, written to its folder.
+
+    Args:
+        args: The parsed command line.
+
+    Returns:
+        The exit code.
+    """
     import json
 
     from ..results.folder import run_analyse
@@ -31,7 +39,14 @@ def analyse(args: argparse.Namespace) -> int:
 
 
 def optimise(args: argparse.Namespace) -> int:
-    """``naoopt optimise``: the table (unless ``--quiet``), then one verdict line per gait."""
+    """``naoopt optimise``: the table (unless ``--quiet``), then one verdict line per gait.
+
+    Args:
+        args: The parsed command line.
+
+    Returns:
+        The exit code: 0, or 1 when the optimisation failed (written to ``<problem>.failed/``).
+    """
     from .. import models
     from ..results.compare import table, verdicts
     from ..results.folder import run_optimise
@@ -65,6 +80,14 @@ def optimise(args: argparse.Namespace) -> int:
 
 
 def compare(args: argparse.Namespace) -> int:
+    """``naoopt compare``: a results folder's table again, or (``--markdown``) the tables over several.
+
+    Args:
+        args: The parsed command line.
+
+    Returns:
+        The exit code.
+    """
     import json
     from pathlib import Path
 

@@ -298,6 +298,14 @@ def regenerate(root: object = ".", everything: bool = False, progress: Callable[
 
 
 def command(args: argparse.Namespace) -> int:
+    """``naoopt regenerate``: lists what is stale (``--check``, exit 1 if anything is) or regenerates it.
+
+    Args:
+        args: The parsed command line.
+
+    Returns:
+        The exit code.
+    """
     if args.check:
         stale = check(args.root)
         for s in stale:

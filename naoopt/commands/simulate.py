@@ -38,6 +38,14 @@ OPTIONS = tuple(
 
 
 def simulate(args: argparse.Namespace) -> int:
+    """``naoopt simulate``: replays a results folder's gaits in MuJoCo and prints their figures.
+
+    Args:
+        args: The parsed command line.
+
+    Returns:
+        The exit code.
+    """
     from ..simulate import replay, report
 
     options = {opt[2:].replace("-", "_"): getattr(args, opt[2:].replace("-", "_")) for opt, _, _ in OPTIONS}

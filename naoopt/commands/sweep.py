@@ -8,6 +8,14 @@ import sys
 
 
 def sweep(args: argparse.Namespace) -> int:
+    """``naoopt sweep``: every point of a sweep file on a Dask cluster (exit 130 when interrupted).
+
+    Args:
+        args: The parsed command line.
+
+    Returns:
+        The exit code.
+    """
     import signal
 
     from ..sweep import run_sweep
@@ -37,6 +45,14 @@ def sweep(args: argparse.Namespace) -> int:
 
 
 def export(args: argparse.Namespace) -> int:
+    """``naoopt export``: a sweep's gaits as a C library, or a gait as NAOqi angle lists.
+
+    Args:
+        args: The parsed command line.
+
+    Returns:
+        The exit code.
+    """
     from .. import export
 
     if args.what == "naoqi":
