@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
 
-from .commands import bench, models, optimise, regenerate, simulate, sweep
+from .commands.simulate import OPTIONS as SIMULATE_OPTIONS
 from .errors import NaooptError
 
 
@@ -15,7 +16,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
     d = sub.add_parser("demo", help="kinematics demo: FK and closed-form IK of a crouched pose")
     d.add_argument("--model", default="paper", help="paper, nao_v5 or a URDF path (default: paper)")
-    d.set_defaults(func=models.demo)
+    d.set_defaults(func="models:demo")
     c = sub.add_parser("codegen", help="write the C library of a model (sources, manifest, Makefile, example)")
     c.add_argument("--model", default="paper", help="paper, nao_v5 or a URDF path (default: paper)")
     c.add_argument("--support", default="r_sole", choices=["r_sole", "l_sole"])
@@ -27,11 +28,11 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="write the optimiser's per-sample kernel instead (default folder: codegen/nlp/<model>/)",
     )
-    c.set_defaults(func=models.codegen)
+    c.set_defaults(func="models:codegen")
     a = sub.add_parser("analyse", help="the gait of a problem file: joint motion, torques, ZMP, plots under results/")
     a.add_argument("problem", help="a problem file, e.g. problems/paper_walk.toml")
     a.add_argument("--out", default="results", help="parent folder of the results (default: results)")
-    a.set_defaults(func=optimise.analyse)
+    a.set_defaults(func="optimise:analyse")
     o = sub.add_parser("optimise", help="minimum-torque torso under ZMP limits; compares with the paper's gait")
     o.add_argument("problem", help="a problem file, e.g. problems/paper_walk.toml")
     o.add_argument("--out", default="results", help="parent folder of the results (default: results)")
@@ -53,7 +54,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="the first round's solver: the Gauss-Newton SQP (default; IPOPT where it does not converge) or IPOPT",
     )
     o.add_argument("--jit", action="store_true", help="let CasADi compile the whole NLP (impractical: > 10 min)")
-    o.set_defaults(func=optimise.optimise)
+    o.set_defaults(func="optimise:optimise")
     sw = sub.add_parser("sweep", help="optimise every point of a sweep file on a Dask cluster (resumable by key)")
     sw.add_argument("file", help="a sweep file, e.g. problems/posture_sweep_v5.toml")
     sw.add_argument("--out", default="results", help="parent folder of the sweep's folder (default: results)")
@@ -67,7 +68,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--compiled", action="store_true", help="the compiled kernel (the default unless the file says not)"
     )
     sw.add_argument("--evaluator", choices=["compiled", "casadi"], default=None, help="override the file's choice")
-    sw.set_defaults(func=sweep.sweep)
+    sw.set_defaults(func="sweep:sweep")
     ex = sub.add_parser("export", help="gaits for the robot: a C gait library, NAOqi angle lists")
     what = ex.add_subparsers(dest="what", required=True)
     el = what.add_parser("library", help="a sweep's gaits as C, interpolated in (step length, step time, phase)")
@@ -80,7 +81,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="exactly optimised gaits between the library's (a sweep's or a problem's results folder; repeatable): "
         "the accuracy reported",
     )
-    el.set_defaults(func=sweep.export)
+    el.set_defaults(func="sweep:export")
     en = what.add_parser("naoqi", help="a gait as ALMotion.angleInterpolation's names, angles and times (JSON)")
     en.add_argument("folder", help="a results folder, e.g. results/paper_walk_v5")
     en.add_argument("--gait", default="optimised", choices=["optimised", "baseline"])
@@ -90,11 +91,11 @@ def build_parser() -> argparse.ArgumentParser:
     en.add_argument("--lead-in", type=float, default=1.0, help="s from the call to the first key (default: 1)")
     en.add_argument("--out", required=True, help="the JSON file to write (play_naoqi.py is written beside it)")
     en.add_argument("--force", action="store_true", help="export a failed optimisation too (the file says so)")
-    en.set_defaults(func=sweep.export)
+    en.set_defaults(func="sweep:export")
     cmp = sub.add_parser("compare", help="re-print the comparison table of a results folder")
     cmp.add_argument("folder", nargs="+", help="e.g. results/paper_walk (several with --markdown)")
     cmp.add_argument("--markdown", action="store_true", help="one markdown table over every folder (the README's)")
-    cmp.set_defaults(func=optimise.compare)
+    cmp.set_defaults(func="optimise:compare")
     sim = sub.add_parser("simulate", help="replay the gaits of a results folder in MuJoCo: walked, CoP, tracking")
     sim.add_argument("folder", help="a results folder, e.g. results/paper_walk_v5")
     sim.add_argument(
@@ -103,7 +104,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="baseline (or paper), optimised, preview, preview_multibody or all (default: every gait CSV); repeatable",
     )
-    for opt, kind, text in simulate.OPTIONS:
+    for opt, kind, text in SIMULATE_OPTIONS:
         sim.add_argument(opt, type=kind, default=None, help=text)
     sim.add_argument(
         "--video",
@@ -123,14 +124,14 @@ def build_parser() -> argparse.ArgumentParser:
         "--no-plots", action="store_true", help="write no figures (the summary, and the video if asked, only)"
     )
     sim.add_argument("--force", action="store_true", help="replay a failed optimisation too (its figures say so)")
-    sim.set_defaults(func=simulate.simulate)
+    sim.set_defaults(func="simulate:simulate")
     rg = sub.add_parser(
         "regenerate", help="regenerate results/, codegen/ and docs/img/ from the code (what is stale, or --all)"
     )
     rg.add_argument("--check", action="store_true", help="list what is stale and exit 1 if anything is; run nothing")
     rg.add_argument("--all", action="store_true", help="run every step, stale or not (sweeps from scratch)")
     rg.add_argument("--root", default=".", help="the repository's folder (default: the current folder)")
-    rg.set_defaults(func=regenerate.command)
+    rg.set_defaults(func="regenerate:command")
     b = sub.add_parser("bench", help="benchmarks measured side by side")
     b.add_argument("what", choices=["kinematics", "dynamics", "codegen", "optimise", "preview", "simulate", "sweep"])
     b.add_argument("--model", default=None, help="paper, nao_v5 or a URDF (default: nao_v5; dynamics: both)")
@@ -141,7 +142,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--samples", type=int, default=60, help="sweep: samples per cycle of its points")
     b.add_argument("--sizes", default="25,50,100,200,400", help="optimise: sample counts, comma-separated")
     b.add_argument("--folder", default="results/paper_walk_v5", help="simulate: the results folder")
-    b.set_defaults(func=bench.bench)
+    b.set_defaults(func="bench:bench")
     return p
 
 
@@ -149,7 +150,8 @@ def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
     try:
         args = build_parser().parse_args(argv)
-        return int(args.func(args))
+        module, name = args.func.split(":")  # the command's module, imported only for its own run
+        return int(getattr(importlib.import_module(f".commands.{module}", __package__), name)(args))
     except NaooptError as exc:
         print(f"naoopt: error: {exc}", file=sys.stderr)
         return 2

@@ -231,6 +231,7 @@ def regenerate(root: object = ".", everything: bool = False, progress: Callable[
     from ..export import accuracy, check_gaits, load_library, write_library
     from ..results.folder import run_optimise
     from ..simulate import run_simulate
+    from ..simulate.replay import available
     from ..sweep import run_sweep
 
     base = _root(root)
@@ -253,12 +254,15 @@ def regenerate(root: object = ".", everything: bool = False, progress: Callable[
         progress(f"naoopt optimise problems/{f.name}")
         _, target, ok = run_optimise(f, base / "results", quiet=True)
         ran.append(rel)
-        if ok:
-            progress(f"naoopt simulate {rel}")
-            run_simulate(target)
-            if rel in videos:
-                progress(f"naoopt simulate {rel} --video (" + ", ".join(videos[rel]) + ")")
-                run_simulate(target, list(videos[rel]), video="")
+        if ok:  # each gait simulated once: those shown as videos with their video
+            shown = list(videos.get(rel, ()))
+            if shown:
+                progress(f"naoopt simulate {rel} --video (" + ", ".join(shown) + ")")
+                run_simulate(target, shown, video="")
+            rest = [g for g in available(target) if g not in shown]
+            if rest:
+                progress(f"naoopt simulate {rel} (" + ", ".join(rest) + ")")
+                run_simulate(target, rest)
     rerun = set()
     for f in sweeps:
         rel = f"results/{f.stem}"

@@ -4,36 +4,25 @@ from __future__ import annotations
 
 import argparse
 
-_TEXTS = (
+#: ``naoopt simulate``'s setting options: (option, type, help). The defaults they name are
+#: :class:`naoopt.simulate.settings.SimSettings`'s, which the problem file's ``[simulate]`` table and
+#: then the option override (written here so that the parser does not import the simulation; a test
+#: compares them with the settings').
+OPTIONS = (
     ("--control", str, "position (servos only), feedforward (the planned torques added) or torque (computed "
-     "torque: the inverse dynamics at the measured state, plus the servos' PD)"),
-    ("--kp", float, "servo stiffness, N m/rad"),
-    ("--kd", float, "servo damping on the velocity error, N m s/rad"),
-    ("--friction", float, "sole-floor friction coefficient"),
-    ("--timestep", float, "physics time step, s"),
-    ("--command-period", float, "servo commands sampled and held this long, s (NAO's DCM: 0.01)"),
-    ("--cycles", int, "gait cycles (two steps each) to replay"),
-    ("--start", str, "orbit (the planned state at t = 0, velocities included) or rest"),
-    ("--settle", float, "with --start rest: seconds held in the first pose"),
-    ("--double-support", str, "feed-forward in double support: blend (the load shared by the ZMP) or stance"),
-    ("--armature", str, "rotor inertia: model, nao_v5 or kg m^2 for every joint"),
-    ("--damping", float, "passive joint damping, N m s/rad"),
-)  # fmt: skip
-
-
-def _default(option: str) -> object:
-    from ..simulate.settings import SimSettings
-
-    return getattr(SimSettings(), option[2:].replace("-", "_"))
-
-
-#: ``naoopt simulate``'s setting options: (option, type, help); the defaults shown are
-#: :class:`naoopt.simulate.settings.SimSettings`'s, which the problem file's ``[simulate]`` table
-#: and then the option override.
-OPTIONS = tuple(
-    (opt, kind, f"{text} (default {_default(opt):g})" if isinstance(_default(opt), float) else
-     f"{text} (default {_default(opt)})")
-    for opt, kind, text in _TEXTS
+     "torque: the inverse dynamics at the measured state, plus the servos' PD) (default feedforward)"),
+    ("--kp", float, "servo stiffness, N m/rad (default 80)"),
+    ("--kd", float, "servo damping on the velocity error, N m s/rad (default 1)"),
+    ("--friction", float, "sole-floor friction coefficient (default 1)"),
+    ("--timestep", float, "physics time step, s (default 0.001)"),
+    ("--command-period", float, "servo commands sampled and held this long, s (NAO's DCM: 0.01) (default 0.01)"),
+    ("--cycles", int, "gait cycles (two steps each) to replay (default 3)"),
+    ("--start", str, "orbit (the planned state at t = 0, velocities included) or rest (default orbit)"),
+    ("--settle", float, "with --start rest: seconds held in the first pose (default 1)"),
+    ("--double-support", str, "feed-forward in double support: blend (the load shared by the ZMP) or stance "
+     "(default blend)"),
+    ("--armature", str, "rotor inertia: model, nao_v5 or kg m^2 for every joint (default model)"),
+    ("--damping", float, "passive joint damping, N m s/rad (default 0)"),
 )  # fmt: skip
 
 

@@ -5,20 +5,11 @@ from __future__ import annotations
 import numpy as np
 
 from ..models import JOINT_NAMES
+from .report import GAITS, TITLES, plan_problem
 
 
 def _g(x: float | None) -> str:
     return "n/a" if x is None else f"{x:.3g}"
-
-
-#: The gaits a summary may hold, in the order they are shown: (summary key, column title).
-GAITS = (
-    ("baseline", "paper"),
-    ("preview", "preview"),
-    ("preview_multibody", "preview+mb"),
-    ("optimised", "optimised"),
-)
-TITLES = dict(GAITS)
 
 
 def table(summary: dict) -> str:
@@ -149,8 +140,6 @@ def verdicts(summary: dict, effort: np.ndarray) -> list[str]:
         The optimised gait's line first, then the baselines' (the file's own splines, preview
         control), each saying it is a baseline.
     """
-    from .report import plan_problem
-
     names = {"optimised": "optimised", "baseline": _own_gait(summary), "preview": "preview control",
              "preview_multibody": "preview control + multibody correction"}  # fmt: skip
     lines = []
@@ -166,7 +155,8 @@ def verdicts(summary: dict, effort: np.ndarray) -> list[str]:
         if problem:
             plan = f"breaks a limit: {problem}"
         else:
-            torque = [t["peak"] / e for t, e in zip((g.get("torque") or {}).values(), effort) if np.isfinite(e)]
+            limits = dict(zip(JOINT_NAMES, effort))
+            torque = [t["peak"] / limits[j] for j, t in (g.get("torque") or {}).items() if np.isfinite(limits[j])]
             zmp = (summary.get("verification") or {}).get("min_zmp_margin") if key == "optimised" else None
             zmp = (g.get("zmp") or {}).get("min_margin") if zmp is None else zmp
             plan = (

@@ -25,7 +25,7 @@ from .keys import problem_key
 from .previews import preview_blocks
 
 #: What ``naoopt optimise`` adds to ``summary.json``; ``naoopt analyse`` keeps it.
-OPTIMISED_KEYS = ("optimised", "settings", "solver", "verification", "violations")
+OPTIMISED_KEYS = ("optimised", "settings", "solver", "verification", "violations", "failure")
 
 
 def cost(a: Analysis, settings: Settings) -> float:

@@ -25,7 +25,10 @@ from ..gait import Analysis
 from ..models import JOINT_NAMES
 
 __all__ = [
+    "GAITS",
     "GROUPS",
+    "TITLES",
+    "in_gait_order",
     "PNG_METADATA",
     "TIMING_FILE",
     "atomic_folder",
@@ -40,6 +43,30 @@ __all__ = [
     "write_json",
     "write_summary",
 ]
+
+#: The gaits a summary may hold, in the order they are shown: (summary key, column title).
+GAITS = (
+    ("baseline", "paper"),
+    ("preview", "preview"),
+    ("preview_multibody", "preview+mb"),
+    ("optimised", "optimised"),
+)
+TITLES = dict(GAITS)
+
+
+def in_gait_order(by_gait: dict[str, Any]) -> dict[str, Any]:
+    """``by_gait`` with its keys in :data:`GAITS`' order (others after, sorted): the one order of a
+    summary's ``simulation`` block, however the simulations were run or carried over.
+
+    Args:
+        by_gait: Anything by gait key.
+
+    Returns:
+        The same items, reordered.
+    """
+    order = [k for k, _ in GAITS]
+    return dict(sorted(by_gait.items(), key=lambda kv: (order.index(kv[0]) if kv[0] in order else len(order), kv[0])))
+
 
 #: Where a run's wall times go (beside ``summary.json``; git-ignored: they differ at every run).
 TIMING_FILE = "timing.json"
@@ -193,7 +220,7 @@ def carry_simulations(old: Path, new: Path, summary: dict[str, Any]) -> list[str
         earlier = json.loads((old / "summary.json").read_text()).get("simulation") or {}
     except (OSError, json.JSONDecodeError):
         return kept
-    for gait in earlier:  # in the earlier summary's order: the same file when nothing changed
+    for gait in earlier:
         folder = old / f"sim_{gait}"
         try:
             record = json.loads((folder / "simulation.json").read_text())
@@ -208,6 +235,8 @@ def carry_simulations(old: Path, new: Path, summary: dict[str, Any]) -> list[str
             shutil.copytree(folder, new / folder.name)
             summary.setdefault("simulation", {})[gait] = earlier[gait]
             kept.append(gait)
+    if "simulation" in summary:
+        summary["simulation"] = in_gait_order(summary["simulation"])
     return kept
 
 
@@ -452,7 +481,9 @@ def plan_problem(summary: dict[str, Any], gait: str, effort: np.ndarray) -> str 
     for j, s in (g.get("speed") or {}).items():
         if s.get("ratio") is not None and s["ratio"] > 1 + 1e-9:
             return f"{j} at {s['ratio']:.2f}x its speed limit"
-    for (j, t), e in zip((g.get("torque") or {}).items(), effort):
+    limits = dict(zip(JOINT_NAMES, effort))
+    for j, t in (g.get("torque") or {}).items():
+        e = limits.get(j, np.nan)
         if np.isfinite(e) and t.get("peak") is not None and t["peak"] > e * (1 + 1e-9):
             return f"{j} at {t['peak'] / e:.2f}x its torque limit"
     if gait == "optimised" and summary.get("violations"):

@@ -15,8 +15,7 @@ from .. import models
 from .._files import atomic_folder
 from ..errors import InputError
 from ..gait import Problem, load_problem
-from ..results.compare import GAITS
-from ..results.report import TIMING_FILE, failure, file_sha256, plan_problem
+from ..results.report import GAITS, TIMING_FILE, failure, file_sha256, plan_problem
 from .measure import measure
 from .plan import load_plan
 from .plots import plot_rollout

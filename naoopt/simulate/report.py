@@ -11,7 +11,7 @@ import os
 import tempfile
 from pathlib import Path
 
-from ..results.compare import GAITS
+from ..results.report import GAITS, in_gait_order
 
 
 def update_summary(path: Path, simulation: dict[str, dict]) -> dict:
@@ -29,7 +29,7 @@ def update_summary(path: Path, simulation: dict[str, dict]) -> dict:
         The summary as written.
     """
     summary = json.loads(path.read_text())
-    summary.setdefault("simulation", {}).update(simulation)
+    summary["simulation"] = in_gait_order({**summary.get("simulation", {}), **simulation})
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "w") as fh:
